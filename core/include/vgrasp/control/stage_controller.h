@@ -1,0 +1,51 @@
+// vgrasp::StageController — the `stage_controller` component kind: one stage of
+// the approach-to-grasp task (chapter §5). Each cycle it gets the observation
+// and the frame tree (believed values), and returns an intent plus its status.
+// First cut; the engine issue owns and extends this interface.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "vgrasp/math/rigid_transform.h"
+#include "vgrasp/plugin/component.h"
+#include "vgrasp/robot/observation.h"
+
+namespace vgrasp {
+
+class StageContext;  // engine/stage_context.h: frame tree, perception, parameters
+
+enum class StageState { kRunning, kDone, kFailed, kLost };
+
+struct StageStatus {
+  StageState state = StageState::kRunning;
+  double error_norm = 0;
+  std::string reason;  // why it finished / failed
+};
+
+// What a stage wants; the engine resolves hand twists through the believed
+// kinematics into joint velocities, then the safety layer clamps.
+struct ControlIntent {
+  Eigen::Vector3d base_velocity = Eigen::Vector3d::Zero();  // vx, vy (mm/s), wz (rad/s)
+  Eigen::Vector2d neck_q_dot = Eigen::Vector2d::Zero();
+  std::array<std::optional<Twist>, 2> hand_twist_in_base;   // [v; ω] of hand in base
+  std::array<GripperCommand, 2> gripper = {GripperCommand::kHold, GripperCommand::kHold};
+};
+
+struct StageOutput {
+  ControlIntent intent;
+  StageStatus status;
+};
+
+class StageController : public Component {
+ public:
+  static constexpr const char* kKind = kind::kStageController;
+  ~StageController() override;
+  virtual void Enter(StageContext& context) = 0;
+  virtual StageOutput Step(StageContext& context, const Observation& obs) = 0;
+};
+
+}  // namespace vgrasp

@@ -1,0 +1,47 @@
+// vgrasp::PoseEstimator — the `pose_estimator` component kind: a rectangle's
+// vertices in one or two cameras → T_cam_rect (pose of the rectangle in the
+// LEFT/only camera; mm). Rectangle frame: origin at the centre, x along the
+// width, y along the height, z = x × y pointing away from the camera.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vgrasp/camera/camera_model.h"
+#include "vgrasp/math/rigid_transform.h"
+#include "vgrasp/perception/features.h"
+#include "vgrasp/plugin/component.h"
+
+namespace vgrasp {
+
+struct RectangleObservation {
+  double width_mm = 100, height_mm = 100;
+  const CameraModel* left = nullptr;
+  std::optional<Quad> left_quad;
+  const CameraModel* right = nullptr;     // null for monocular estimators
+  std::optional<Quad> right_quad;
+  Transform T_right_left = Transform::Identity();
+};
+
+struct PoseEstimate {
+  bool ok = false;
+  std::string message;
+  Transform T_cam_rect = Transform::Identity();
+  Matrix6d covariance = Matrix6d::Zero();  // [v; ω] tangent, mm² / rad²
+  std::vector<double> residuals_px;
+  std::optional<Transform> alternative;    // second planar solution, if any
+  std::vector<std::string> flags;          // "near_fronto_parallel", "ambiguous", ...
+};
+
+class PoseEstimator : public Component {
+ public:
+  static constexpr const char* kKind = kind::kPoseEstimator;
+  ~PoseEstimator() override;
+  virtual PoseEstimate Estimate(const RectangleObservation& obs) const = 0;
+};
+
+}  // namespace vgrasp
