@@ -11,10 +11,34 @@ namespace {
 struct PluginsOptions {
   std::string kind;
   bool verbose = false;
+  std::string create;   // KIND/NAME to instantiate
+  std::string params = "{}";
 };
+
+// --create KIND/NAME [--params YAML]: instantiate one component (checks that a
+// plugin and its parameters work without running anything else).
+int CreateOne(const PluginsOptions& opts, const Context& ctx) {
+  const size_t slash = opts.create.find('/');
+  if (slash == std::string::npos)
+    throw Error(ExitCode::kUsage, "--create expects KIND/NAME, e.g. camera_model/radial2");
+  const std::string kind = opts.create.substr(0, slash), name = opts.create.substr(slash + 1);
+  const Value params = ParseYaml(opts.params, "--params");
+  auto component = Registry::Default().CreateComponent(kind, name, params);
+  if (ctx.json) {
+    Value out = Value::Map();
+    out.Set("created", true);
+    out.Set("component", component->component_name());
+    out.Set("plugin_file", component->plugin_file());
+    PrintJson(out);
+  } else {
+    std::cout << "created " << component->component_name() << " from " << component->plugin_file() << "\n";
+  }
+  return 0;
+}
 
 int RunPlugins(const PluginsOptions& opts, const Context& ctx) {
   LoadPlugins(ctx);
+  if (!opts.create.empty()) return CreateOne(opts, ctx);
   const Registry& reg = Registry::Default();
   if (ctx.json) {
     Value out = Value::Map();
@@ -76,6 +100,8 @@ Action SetupPlugins(CLI::App& app, Context& ctx) {
   app.add_option("--kind", opts->kind, "Only this component kind")
       ->check(CLI::IsMember(AllComponentKinds()));
   app.add_flag("-v,--verbose", opts->verbose, "Show parameter schemas");
+  app.add_option("--create", opts->create, "Create one component KIND/NAME to check it loads");
+  app.add_option("--params", opts->params, "Parameters for --create, as YAML (e.g. \"{gain: 2}\")");
   AddJsonFlag(app, ctx);
   return [opts, &ctx] { return RunPlugins(*opts, ctx); };
 }

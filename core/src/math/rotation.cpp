@@ -67,23 +67,27 @@ Eigen::Matrix3d RotationFromZyz(const Eigen::Vector3d& abg) {
 }
 
 Eigen::Vector3d ZyzFromRotation(const Eigen::Matrix3d& R) {
-  // R = Rz(α) Ry(β) Rz(γ):  R(2,2) = cos β, R(0,2) = cos α sin β, R(1,2) = sin α sin β,
-  // R(2,0) = −sin β cos γ, R(2,1) = sin β sin γ.
-  const double sb = std::hypot(R(0, 2), R(1, 2));
+  // R = Rz(α) Ry(β) Rz(γ). From the entries:
+  //   R(0,2) = cα sβ, R(1,2) = sα sβ, R(2,2) = cβ;
+  //   R(1,0) − R(0,1) = (1 + cβ) sin(α + γ),  R(0,0) + R(1,1) = (1 + cβ) cos(α + γ);
+  //   R(1,0) + R(0,1) = (cβ − 1) sin(α − γ),  R(0,0) − R(1,1) = (cβ − 1) cos(α − γ).
+  // α + γ (or α − γ) from the 2x2 block stays exact near β = 0 (or π), and α from
+  // the last column is only needed to split it, so the result reproduces R to
+  // rounding error even a hair away from the singularities.
+  const double sb = 0.5 * (std::hypot(R(0, 2), R(1, 2)) + std::hypot(R(2, 0), R(2, 1)));
   const double beta = std::atan2(sb, R(2, 2));
+  const bool column_defined = sb > 0;
   double alpha, gamma;
-  if (sb > 1e-9) {
-    alpha = std::atan2(R(1, 2), R(0, 2));
-    gamma = std::atan2(R(2, 1), -R(2, 0));
-  } else if (R(2, 2) > 0) {
-    // β = 0: R = Rz(α + γ); put it all in α.
-    alpha = std::atan2(R(1, 0), R(0, 0));
-    gamma = 0;
+  if (R(2, 2) >= 0) {
+    const double sum = std::atan2(R(1, 0) - R(0, 1), R(0, 0) + R(1, 1));
+    alpha = column_defined ? std::atan2(R(1, 2), R(0, 2)) : sum;  // β = 0: all in α
+    gamma = sum - alpha;
   } else {
-    // β = π: R = Rz(α − γ)·diag(−1, 1, −1)·…; R(1,0) = sin(α−γ), R(1,1) = cos(α−γ).
-    alpha = std::atan2(R(1, 0), R(1, 1));
-    gamma = 0;
+    const double diff = std::atan2(-(R(1, 0) + R(0, 1)), -(R(0, 0) - R(1, 1)));
+    alpha = column_defined ? std::atan2(R(1, 2), R(0, 2)) : diff;  // β = π: all in α
+    gamma = alpha - diff;
   }
+  gamma = std::remainder(gamma, 2 * M_PI);
   return {alpha, beta, gamma};
 }
 

@@ -2,6 +2,15 @@
 // AX = XB for X = T_head_cam from samples (T_base_head_i from the robot,
 // T_cam_pattern_i from vision). Units mm, rad. See docs/algorithms.md.
 //
+// Every method returns the same HeadEyeResult: T_head_cam, the derived
+// T_base_pattern (eq. 8: T_p = T_h · T_m · T_c, constant over the samples) and
+// per-sample residuals of T_base_pattern (rotation deg, translation mm). Data
+// quality (axis spread, conditioning, outliers) is in head_eye_diagnostics.h.
+//
+//   auto calib = Registry::Default().Create<HeadEyeCalibrator>("refined");
+//   HeadEyeResult r = calib->Calibrate(samples, {});
+//   if (r.status != CalibrationStatus::kFailed) use(r.T_head_cam);
+//
 // Eye-to-hand setups (camera fixed, pattern on the moving part) are expressed
 // in the same form by the dataset reader (see head_eye_dataset.h).
 #pragma once
@@ -19,6 +28,8 @@ struct HeadEyeSample {
   Transform T_cam_pattern;  // vision: pattern pose in camera
 };
 
+// How motion pairs (eq. 11) are formed from the samples: (i-1, i) as in the
+// chapter, or every (i, j) with i < j.
 enum class MotionPairing { kConsecutive, kAll };
 
 struct HeadEyeOptions {
@@ -26,6 +37,16 @@ struct HeadEyeOptions {
 };
 
 enum class CalibrationStatus { kOk, kDegenerate, kFailed };
+std::string CalibrationStatusName(CalibrationStatus s);  // "ok", "degenerate", "failed"
+
+// Disagreement of sample i's T_base_pattern_i = T_base_head_i · T_head_cam ·
+// T_cam_pattern_i with the common T_base_pattern.
+struct HeadEyeSampleResidual {
+  int sample = -1;
+  double rotation_deg = 0;
+  double translation_mm = 0;
+  Eigen::Vector3d translation_error_mm = Eigen::Vector3d::Zero();  // in base (x, y, z)
+};
 
 struct HeadEyeResult {
   CalibrationStatus status = CalibrationStatus::kFailed;
@@ -33,6 +54,13 @@ struct HeadEyeResult {
   std::string method;
   Transform T_head_cam = Transform::Identity();
   Transform T_base_pattern = Transform::Identity();
+  // Filled by FinishHeadEyeResult (head_eye_diagnostics.h); every plugin calls it.
+  std::vector<HeadEyeSampleResidual> residuals;
+  double rms_rotation_deg = 0;
+  double rms_translation_mm = 0;
+  // The chapter's validation: max − min of T_base_pattern_i's translation, x y z.
+  Eigen::Vector3d spread_mm = Eigen::Vector3d::Zero();
+  std::vector<std::string> warnings;
 };
 
 class HeadEyeCalibrator : public Component {

@@ -1,7 +1,12 @@
 // vgrasp::StageController — the `stage_controller` component kind: one stage of
 // the approach-to-grasp task (chapter §5). Each cycle it gets the observation
 // and the frame tree (believed values), and returns an intent plus its status.
-// First cut; the engine issue owns and extends this interface.
+// The engine calls Enter() when the stage becomes current (also again after a
+// fallback), then Step() once per control cycle until the status leaves kRunning.
+// kLost means "the target went out of sight": the scheduler applies the stage's
+// fallback. A controller never talks to the robot: it returns an intent, which
+// the engine resolves through the believed kinematics and the safety layer clamps.
+// Parameters (gains, thresholds) come from the scenario's task.stages[i].params.
 #pragma once
 
 #include <Eigen/Core>
@@ -19,6 +24,7 @@ namespace vgrasp {
 class StageContext;  // engine/stage_context.h: frame tree, perception, parameters
 
 enum class StageState { kRunning, kDone, kFailed, kLost };
+const char* StageStateName(StageState s);  // running|done|failed|lost
 
 struct StageStatus {
   StageState state = StageState::kRunning;
@@ -46,6 +52,8 @@ class StageController : public Component {
   ~StageController() override;
   virtual void Enter(StageContext& context) = 0;
   virtual StageOutput Step(StageContext& context, const Observation& obs) = 0;
+  // Called when the stage is left (done, fallback, abort). Default: nothing.
+  virtual void Leave(StageContext& /*context*/) {}
 };
 
 }  // namespace vgrasp

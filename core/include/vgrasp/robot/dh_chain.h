@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <cstdint>
 
 #include <string>
 #include <vector>
@@ -33,6 +34,12 @@ struct IkOptions {
   double damping = 1e-2;                 // DLS λ (mm-scaled)
   double position_tolerance_mm = 0.01;
   double rotation_tolerance_rad = 1e-4;
+  // Extra attempts from deterministic pseudo-random starts inside the limits
+  // when the first descent from q_start stalls (local minimum, limit trap).
+  int restarts = 8;
+  uint64_t seed = 1;
+  // Length that converts rotation error (rad) to mm when weighing the two.
+  double rotation_weight_mm = 200;
 };
 
 struct IkResult {
@@ -58,10 +65,19 @@ class DhChain {
 
   // Pose of the tool in the chain's root frame (T_root_tool), and each link frame.
   Transform Forward(const Eigen::VectorXd& q) const;
-  std::vector<Transform> LinkFrames(const Eigen::VectorXd& q) const;  // T_root_i, i = 0..n
+  // T_root_i, i = 0..n: frame 0 is the mount, frame n the flange (before the tool).
+  std::vector<Transform> LinkFrames(const Eigen::VectorXd& q) const;
+  // One link's D-H transform T_{i-1}_i at joint angle q (offset added).
+  static Transform LinkTransform(const DhLink& link, double q);
+  const Transform& T_mount() const { return T_mount_; }
+  const Transform& T_flange_tool() const { return T_flange_tool_; }
+  bool WithinLimits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
   // Geometric Jacobian of the tool in the root frame, rows [v (mm); ω (rad)].
   Eigen::MatrixXd Jacobian(const Eigen::VectorXd& q) const;
   // Damped least-squares IK with joint-limit clamping, from q_start.
+  // reachable = false (with a message giving the residual) when no solution
+  // within the tolerances and the joint limits was found: an expected outcome,
+  // not an exception.
   IkResult SolveIk(const Transform& T_root_tool_goal, const Eigen::VectorXd& q_start,
                    const IkOptions& options = {}) const;
   // Joint velocities for a tool twist [v; ω] in the root frame (DLS).

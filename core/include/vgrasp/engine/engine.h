@@ -1,0 +1,134 @@
+// vgrasp::Engine — runs the approach-to-grasp task: each control cycle it observes
+// the robot backend, rebuilds the believed frame tree, runs the current stage
+// controller (chosen by the scheduler), resolves the stage's intent into joint
+// velocities through the believed kinematics (DhChain::ResolveTwist), passes the
+// command through the SafetyLayer and applies it. Everything that happens goes out
+// on the EventBus. Time is the backend's clock.
+//
+// Threading: Run() (or Cycle()) on one worker thread; Start/Pause/Step/Abort/Reset
+// may be called from any thread. Abort takes effect at the next cycle: that
+// cycle's command is all-zero and stays zero (the robot holds still).
+//
+//   Engine engine(Engine::Setup::FromScenario(LoadDocument("valve", "scenarios")));
+//   engine.bus().Subscribe(recorder);
+//   RunSummary s = engine.Run();      // blocking, until success/failure/abort
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "vgrasp/control/stage_controller.h"
+#include "vgrasp/engine/event_bus.h"
+#include "vgrasp/engine/robot_model.h"
+#include "vgrasp/engine/safety_layer.h"
+#include "vgrasp/engine/scheduler.h"
+#include "vgrasp/engine/stage_context.h"
+#include "vgrasp/robot/robot_backend.h"
+
+namespace vgrasp {
+
+enum class EngineState { kIdle, kRunning, kPaused, kSucceeded, kFailed, kAborted };
+const char* EngineStateName(EngineState s);
+
+struct RunSummary {
+  bool success = false;
+  EngineState state = EngineState::kIdle;
+  std::string message;       // why it ended
+  std::string failed_stage;  // stage that failed / was aborted in ("" on success)
+  std::vector<StageRecord> stages;
+  double sim_time_s = 0;
+  double wall_s = 0;
+  int64_t cycles = 0;
+};
+
+class Engine {
+ public:
+  using ControllerMaker = std::function<std::unique_ptr<StageController>(const StageSpec&)>;
+
+  struct Setup {
+    std::unique_ptr<RobotBackend> backend;
+    RobotModel model;
+    std::vector<StageSpec> stages;
+    SafetyLimits limits;
+    double control_period_s = 0.01;
+    double max_time_s = 600;   // whole-task watchdog (simulated s)
+    std::vector<int> arms = {0, 1};
+    uint64_t seed = 1;
+    ControllerMaker make_controller;   // default: registry
+    ComponentMaker make_component;     // default: registry
+
+    // Everything from a scenario: backend `backend.name` with the scenario as
+    // parameters, the believed model, `task:` (stages, safety, control_period_s,
+    // arms, max_time_s). Throws Error(kConfig/kPlugin).
+    static Setup FromScenario(const Value& scenario, uint64_t seed = 1);
+  };
+
+  explicit Engine(Setup setup);
+  ~Engine();
+
+  EventBus& bus() { return bus_; }
+  RobotBackend& backend() { return *backend_; }
+  const RobotModel& model() const { return model_; }
+  const Scheduler& scheduler() const { return *scheduler_; }
+  EngineState state() const { return state_.load(); }
+  double control_period_s() const { return period_s_; }
+
+  // Thread-safe commands.
+  void Start();   // idle/paused → running
+  void Pause();   // running → paused (Run() waits)
+  void Step();    // while paused: run exactly one cycle
+  void Abort(const std::string& reason = "operator abort");
+  void Reset(uint64_t seed);  // back to idle at the scenario's initial state
+
+  // Runs cycles until the task ends (or forever holding still after abort? no:
+  // returns once aborted, after the zero command was applied). Calls Start().
+  RunSummary Run();
+  // Exactly one control cycle (for tests and stepping). Returns false once the
+  // task is over (then the cycle only applied a zero command).
+  bool Cycle();
+
+  RunSummary Summary() const;
+  const Command& last_command() const { return last_command_; }
+  const Observation& last_observation() const { return last_obs_; }
+
+ private:
+  void EnterCurrentStage(const std::string& why);
+  void Finish(EngineState state, const std::string& message);
+  Command Resolve(const ControlIntent& intent, const Observation& obs) const;
+  void ApplyAndAdvance(const Command& command);
+  void PublishState();
+
+  std::unique_ptr<RobotBackend> backend_;
+  RobotModel model_;
+  SafetyLayer safety_;
+  std::unique_ptr<Scheduler> scheduler_;
+  std::vector<StageSpec> specs_;
+  std::vector<std::unique_ptr<StageController>> controllers_;  // one per stage spec
+  StageContext context_;
+  EventBus bus_;
+  double period_s_;
+  double max_time_s_;
+  uint64_t seed_;
+  std::vector<int> arms_;
+
+  mutable std::mutex cycle_mutex_;  // one cycle / reset at a time
+  std::mutex wait_mutex_;
+  std::condition_variable wake_;
+  std::atomic<EngineState> state_{EngineState::kIdle};
+  std::atomic<bool> abort_requested_{false};
+  std::atomic<int> steps_requested_{0};
+  std::string abort_reason_;
+  bool started_ = false;
+  int64_t cycles_ = 0;
+  double wall_s_ = 0;
+  std::string end_message_, failed_stage_;
+  Command last_command_;
+  Observation last_obs_;
+};
+
+}  // namespace vgrasp

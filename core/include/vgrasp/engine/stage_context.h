@@ -1,0 +1,101 @@
+// vgrasp::StageContext — what a stage controller sees each cycle besides the
+// observation: the believed frame tree, the believed robot model (cameras, chains),
+// its own parameters from the scenario, perception components created by name,
+// a memory shared between stages (e.g. the target pose found in coarse alignment),
+// and a place to report features and errors for telemetry.
+//
+//   void MyStage::Enter(StageContext& ctx) { det_ = &ctx.Detector("color_marks", ctx.params().At("detector")); }
+//   StageOutput MyStage::Step(StageContext& ctx, const Observation& obs) {
+//     Features f = det_->Detect(obs.cameras.at("head_left").image, ctx.model().camera("head_left"));
+//     ctx.errors().Set("e_u_px", ...);
+//   }
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "vgrasp/engine/frame_tree.h"
+#include "vgrasp/engine/robot_model.h"
+#include "vgrasp/io/value.h"
+#include "vgrasp/perception/feature_detector.h"
+#include "vgrasp/perception/pose_estimator.h"
+#include "vgrasp/plugin/component.h"
+
+namespace vgrasp {
+
+// Creates a component by kind, name and parameters (the registry by default;
+// tests inject fakes).
+using ComponentMaker =
+    std::function<std::unique_ptr<Component>(const std::string& kind, const std::string& name,
+                                             const Value& params)>;
+ComponentMaker RegistryComponentMaker();
+
+// Thrown (by the wrappers StageContext hands out) when a perception component
+// throws, so the engine can abort naming the guilty plugin component.
+class PluginFault : public std::runtime_error {
+ public:
+  PluginFault(std::string component, const std::string& what)
+      : std::runtime_error(component + ": " + what), component_(std::move(component)) {}
+  const std::string& component() const { return component_; }
+
+ private:
+  std::string component_;
+};
+
+class StageContext {
+ public:
+  StageContext(const RobotModel* model, ComponentMaker maker);
+
+  // Refreshed by the engine before each Step().
+  const RobotModel& model() const { return *model_; }
+  const FrameTree& frames() const { return frames_; }
+  const Value& params() const { return params_; }
+  double dt_s() const { return dt_s_; }
+  double time_s() const { return time_s_; }
+  double time_in_stage_s() const { return time_s_ - stage_start_s_; }
+  const std::string& stage_name() const { return stage_name_; }
+  // Arms the task uses (0 = left, 1 = right): both by default, one by scenario option.
+  const std::vector<int>& arms() const { return arms_; }
+
+  // Perception components, created once per (name, params) and kept for the run.
+  // Throws Error(kPlugin/kConfig) from the registry when the name is unknown.
+  FeatureDetector& Detector(const std::string& name, const Value& params = Value::Map());
+  PoseEstimator& Estimator(const std::string& name, const Value& params = Value::Map());
+
+  // Shared between stages for the whole run (cleared by Reset).
+  Value& memory() { return memory_; }
+  std::map<std::string, Transform>& poses() { return poses_; }  // e.g. "T_base_rect"
+  // Frames a stage wants to show (added to the telemetry frame tree): T_base_x.
+  void PublishFrame(const std::string& name, const Transform& T_base_frame);
+
+  // This cycle's report (cleared before each Step()).
+  Value& features() { return features_; }
+  Value& errors() { return errors_; }
+
+  // --- engine side ---
+  void BeginCycle(const FrameTree& frames, double time_s, double dt_s);
+  void EnterStage(const std::string& name, const Value& params, double time_s);
+  void SetArms(std::vector<int> arms) { arms_ = std::move(arms); }
+  void ResetRun();
+  FrameTree& mutable_frames() { return frames_; }
+
+ private:
+  Component& Make(const std::string& kind, const std::string& name, const Value& params);
+  const RobotModel* model_;
+  ComponentMaker maker_;
+  FrameTree frames_;
+  Value params_ = Value::Map();
+  double dt_s_ = 0.01, time_s_ = 0, stage_start_s_ = 0;
+  std::string stage_name_;
+  std::vector<int> arms_ = {0, 1};
+  std::map<std::string, std::unique_ptr<Component>> components_;
+  Value memory_ = Value::Map();
+  std::map<std::string, Transform> poses_;
+  Value features_ = Value::Map(), errors_ = Value::Map();
+};
+
+}  // namespace vgrasp

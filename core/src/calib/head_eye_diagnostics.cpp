@@ -1,0 +1,256 @@
+// Head-eye diagnostics (see head_eye_diagnostics.h, docs/algorithms.md).
+#include "vgrasp/calib/head_eye_diagnostics.h"
+
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "vgrasp/error.h"
+#include "vgrasp/math/rotation.h"
+
+namespace vgrasp {
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  double m = v[mid];
+  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + mid));
+  return m;
+}
+
+double Condition(const Eigen::MatrixXd& A) {
+  if (A.rows() < A.cols()) return std::numeric_limits<double>::infinity();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+  const auto& s = svd.singularValues();
+  if (s.size() == 0 || s(0) == 0) return std::numeric_limits<double>::infinity();
+  const double smin = s(s.size() - 1);
+  return smin > 0 ? s(0) / smin : std::numeric_limits<double>::infinity();
+}
+
+std::string Fmt(const char* fmt, double a, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+
+Transform Mean(const std::vector<Transform>& T, const std::vector<int>& use) {
+  Eigen::Matrix3d Rsum = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d tsum = Eigen::Vector3d::Zero();
+  for (int i : use) {
+    Rsum += T[i].rotation();
+    tsum += T[i].translation();
+  }
+  return MakeTransform(Orthonormalize(Rsum), tsum / static_cast<double>(use.size()));
+}
+
+}  // namespace
+
+std::string CalibrationStatusName(CalibrationStatus s) {
+  switch (s) {
+    case CalibrationStatus::kOk: return "ok";
+    case CalibrationStatus::kDegenerate: return "degenerate";
+    case CalibrationStatus::kFailed: return "failed";
+  }
+  return "?";
+}
+
+std::vector<HeadEyeMotion> MakeHeadEyeMotions(const std::vector<HeadEyeSample>& samples,
+                                              MotionPairing pairing) {
+  std::vector<HeadEyeMotion> out;
+  const int n = static_cast<int>(samples.size());
+  auto add = [&](int i, int j) {
+    HeadEyeMotion m;
+    m.from = i;
+    m.to = j;
+    m.T_L = samples[i].T_base_head.inverse() * samples[j].T_base_head;       // eq. 11
+    m.T_R = samples[i].T_cam_pattern * samples[j].T_cam_pattern.inverse();
+    out.push_back(m);
+  };
+  if (pairing == MotionPairing::kConsecutive) {
+    for (int i = 1; i < n; ++i) add(i - 1, i);
+  } else {
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) add(i, j);
+  }
+  return out;
+}
+
+HeadEyeDiagnostics DiagnoseHeadEyeData(const std::vector<HeadEyeSample>& samples,
+                                       const HeadEyeOptions& options, const HeadEyeCheckLimits& limits) {
+  HeadEyeDiagnostics d;
+  d.num_samples = static_cast<int>(samples.size());
+  const std::vector<HeadEyeMotion> motions = MakeHeadEyeMotions(samples, options.pairing);
+  d.num_motions = static_cast<int>(motions.size());
+  if (motions.empty()) return d;
+
+  std::vector<Eigen::Vector3d> axes;
+  std::vector<int> axis_motion;
+  d.min_motion_angle_deg = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd Omega(motions.size(), 3);
+  Eigen::MatrixXd Rt(3 * motions.size(), 3);
+  for (size_t k = 0; k < motions.size(); ++k) {
+    const Eigen::Vector3d wL = AxisAngleFromRotation(motions[k].T_L.rotation());
+    const Eigen::Vector3d wR = AxisAngleFromRotation(motions[k].T_R.rotation());
+    const double angle_deg = DegFromRad(wL.norm());
+    if (angle_deg < d.min_motion_angle_deg) {
+      d.min_motion_angle_deg = angle_deg;
+      d.min_motion_index = static_cast<int>(k);
+    }
+    d.max_motion_angle_deg = std::max(d.max_motion_angle_deg, angle_deg);
+    Omega.row(k) = wR.norm() > 0 ? Eigen::RowVector3d(wR.normalized().transpose()) : Eigen::RowVector3d::Zero();
+    Rt.block<3, 3>(3 * k, 0) = motions[k].T_L.rotation() - Eigen::Matrix3d::Identity();  // eq. 26
+    if (angle_deg >= limits.tiny_motion_deg) {
+      axes.push_back(wL.normalized());
+      axis_motion.push_back(static_cast<int>(k));
+    }
+  }
+  // eq. 20's 3n x 9 matrix is Ω_R ⊗ I3: its singular values are Ω_R's, thrice.
+  d.rotation_condition = Condition(Omega);
+  d.translation_condition = Condition(Rt);
+
+  d.min_axis_angle_deg = axes.size() >= 2 ? 90.0 : 0.0;
+  d.max_axis_angle_deg = 0;
+  for (size_t a = 0; a < axes.size(); ++a) {
+    for (size_t b = a + 1; b < axes.size(); ++b) {
+      const double c = std::min(1.0, std::abs(axes[a].dot(axes[b])));
+      const double ang = DegFromRad(std::acos(c));
+      if (ang < d.min_axis_angle_deg) {
+        d.min_axis_angle_deg = ang;
+        d.min_axis_motions[0] = axis_motion[a];
+        d.min_axis_motions[1] = axis_motion[b];
+      }
+      d.max_axis_angle_deg = std::max(d.max_axis_angle_deg, ang);
+    }
+  }
+
+  if (d.max_axis_angle_deg < limits.weak_axes_deg)
+    d.warnings.push_back(Fmt("WARNING: the motions' rotation axes span only %.2f deg; rotate the head about "
+                             "clearly different axes (ideally > 30 deg apart)",
+                             d.max_axis_angle_deg));
+  if (d.min_motion_angle_deg < limits.small_motion_deg) {
+    const auto& m = motions[d.min_motion_index];
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "WARNING: motion %d (samples %d -> %d) rotates only %.2f deg; small rotations carry little "
+                  "axis information",
+                  d.min_motion_index, m.from, m.to, d.min_motion_angle_deg);
+    d.warnings.push_back(buf);
+  }
+  if (d.rotation_condition > limits.ill_conditioned || d.translation_condition > limits.ill_conditioned)
+    d.warnings.push_back(Fmt("WARNING: ill-conditioned system (rotation eq. 20: %.3g, translation eq. 26: %.3g); "
+                             "the result is poorly determined in some direction",
+                             d.rotation_condition, d.translation_condition));
+  return d;
+}
+
+void CheckHeadEyeSolvable(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options,
+                          const HeadEyeCheckLimits& limits) {
+  if (static_cast<int>(samples.size()) < limits.min_samples) {
+    throw Error(ExitCode::kDegenerate,
+                "need at least " + std::to_string(limits.min_samples) + " samples (two motions with different "
+                "rotation axes), found " + std::to_string(samples.size()));
+  }
+  const HeadEyeDiagnostics d = DiagnoseHeadEyeData(samples, options, limits);
+  if (d.max_motion_angle_deg < limits.tiny_motion_deg) {
+    throw Error(ExitCode::kDegenerate,
+                Fmt("no motion rotates the head by more than %.2f deg (largest %.3g deg): the rotation axes, and "
+                    "so T_head_cam, are undetermined",
+                    limits.tiny_motion_deg, d.max_motion_angle_deg));
+  }
+  if (d.max_axis_angle_deg < limits.parallel_axes_deg) {
+    throw Error(ExitCode::kDegenerate,
+                Fmt("all motion rotation axes are parallel (largest angle between two axes %.3g deg, need > %.2g "
+                    "deg): the rotation about that axis and the translation along it are undetermined; add "
+                    "motions about other axes",
+                    d.max_axis_angle_deg, limits.parallel_axes_deg));
+  }
+}
+
+std::vector<HeadEyeSampleResidual> HeadEyeResiduals(const std::vector<HeadEyeSample>& samples,
+                                                    const Transform& T_head_cam, const Transform& T_base_pattern) {
+  std::vector<HeadEyeSampleResidual> out;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Transform T_i = samples[i].T_base_head * T_head_cam * samples[i].T_cam_pattern;  // eq. 8
+    HeadEyeSampleResidual r;
+    r.sample = static_cast<int>(i);
+    r.rotation_deg = DegFromRad(RotationDistance(T_base_pattern.rotation(), T_i.rotation()));
+    r.translation_error_mm = T_i.translation() - T_base_pattern.translation();
+    r.translation_mm = r.translation_error_mm.norm();
+    out.push_back(r);
+  }
+  return out;
+}
+
+Transform MeanBasePattern(const std::vector<HeadEyeSample>& samples, const Transform& T_head_cam) {
+  std::vector<Transform> T;
+  std::vector<int> all;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    T.push_back(samples[i].T_base_head * T_head_cam * samples[i].T_cam_pattern);
+    all.push_back(static_cast<int>(i));
+  }
+  if (T.empty()) return Transform::Identity();
+  const Transform first = Mean(T, all);
+  const auto res = HeadEyeResiduals(samples, T_head_cam, first);
+  std::vector<double> rot, tr;
+  for (const auto& r : res) {
+    rot.push_back(r.rotation_deg);
+    tr.push_back(r.translation_mm);
+  }
+  const double mr = Median(rot), mt = Median(tr);
+  std::vector<int> inliers;
+  for (const auto& r : res)
+    if (r.rotation_deg <= 3 * mr + 1e-12 && r.translation_mm <= 3 * mt + 1e-12) inliers.push_back(r.sample);
+  if (inliers.size() * 2 < T.size() || inliers.size() == T.size()) return first;
+  return Mean(T, inliers);
+}
+
+void FinishHeadEyeResult(const std::vector<HeadEyeSample>& samples, HeadEyeResult* result,
+                         bool keep_base_pattern) {
+  if (!keep_base_pattern) result->T_base_pattern = MeanBasePattern(samples, result->T_head_cam);
+  result->residuals = HeadEyeResiduals(samples, result->T_head_cam, result->T_base_pattern);
+  double sr = 0, st = 0;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const auto& r = result->residuals[i];
+    sr += r.rotation_deg * r.rotation_deg;
+    st += r.translation_mm * r.translation_mm;
+    const Eigen::Vector3d p =
+        (samples[i].T_base_head * result->T_head_cam * samples[i].T_cam_pattern).translation();
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double n = std::max<size_t>(1, samples.size());
+  result->rms_rotation_deg = std::sqrt(sr / n);
+  result->rms_translation_mm = std::sqrt(st / n);
+  result->spread_mm = samples.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(hi - lo);
+}
+
+std::vector<int> FindOutlierSamples(const std::vector<HeadEyeSampleResidual>& residuals, double k) {
+  // Below these floors nobody cares (and noise-free data flag nothing).
+  constexpr double kFloorDeg = 0.01, kFloorMm = 0.01;
+  std::vector<double> rot, tr;
+  for (const auto& r : residuals) {
+    rot.push_back(r.rotation_deg);
+    tr.push_back(r.translation_mm);
+  }
+  auto threshold = [k](const std::vector<double>& v, double floor) {
+    const double med = Median(v);
+    std::vector<double> dev;
+    for (double x : v) dev.push_back(std::abs(x - med));
+    const double mad = Median(dev);
+    return std::max({med + k * 1.4826 * mad, 3 * med, floor});
+  };
+  const double thr_r = threshold(rot, kFloorDeg), thr_t = threshold(tr, kFloorMm);
+  std::vector<int> out;
+  for (const auto& r : residuals)
+    if (r.rotation_deg > thr_r || r.translation_mm > thr_t) out.push_back(r.sample);
+  return out;
+}
+
+}  // namespace vgrasp

@@ -1,0 +1,118 @@
+#include "vgrasp/engine/stage_context.h"
+
+#include "vgrasp/io/yaml.h"
+#include "vgrasp/plugin/registry.h"
+
+namespace vgrasp {
+namespace {
+
+std::string NameOf(const Component& c, const std::string& fallback) {
+  std::string n = c.component_name().empty() ? fallback : c.component_name();
+  if (!c.plugin_file().empty()) n += " (" + c.plugin_file() + ")";
+  return n;
+}
+
+// Wrappers: forward to the real component, turning any exception into a
+// PluginFault that names it.
+class GuardedDetector final : public FeatureDetector {
+ public:
+  GuardedDetector(std::unique_ptr<FeatureDetector> inner, std::string name)
+      : inner_(std::move(inner)), name_(std::move(name)) {}
+  Features Detect(const Image& image, const CameraModel* camera) const override {
+    try {
+      return inner_->Detect(image, camera);
+    } catch (const std::exception& e) {
+      throw PluginFault(name_, e.what());
+    }
+  }
+
+ private:
+  std::unique_ptr<FeatureDetector> inner_;
+  std::string name_;
+};
+
+class GuardedEstimator final : public PoseEstimator {
+ public:
+  GuardedEstimator(std::unique_ptr<PoseEstimator> inner, std::string name)
+      : inner_(std::move(inner)), name_(std::move(name)) {}
+  PoseEstimate Estimate(const RectangleObservation& obs) const override {
+    try {
+      return inner_->Estimate(obs);
+    } catch (const std::exception& e) {
+      throw PluginFault(name_, e.what());
+    }
+  }
+
+ private:
+  std::unique_ptr<PoseEstimator> inner_;
+  std::string name_;
+};
+
+}  // namespace
+
+ComponentMaker RegistryComponentMaker() {
+  return [](const std::string& kind, const std::string& name, const Value& params) {
+    return Registry::Default().CreateComponent(kind, name, params);
+  };
+}
+
+StageContext::StageContext(const RobotModel* model, ComponentMaker maker)
+    : model_(model), maker_(maker ? std::move(maker) : RegistryComponentMaker()) {}
+
+Component& StageContext::Make(const std::string& kind, const std::string& name, const Value& params) {
+  const std::string key = kind + "/" + name + "/" + ToJson(params);
+  auto it = components_.find(key);
+  if (it != components_.end()) return *it->second;
+  std::unique_ptr<Component> c = maker_(kind, name, params);
+  if (!c) throw Error(ExitCode::kPlugin, "component maker returned nothing for " + kind + "/" + name);
+  const std::string label = NameOf(*c, kind + "/" + name);
+  if (kind == kind::kFeatureDetector) {
+    auto* d = dynamic_cast<FeatureDetector*>(c.get());
+    if (!d) throw Error(ExitCode::kPlugin, label + " is not a feature_detector");
+    c.release();
+    c = std::make_unique<GuardedDetector>(std::unique_ptr<FeatureDetector>(d), label);
+  } else if (kind == kind::kPoseEstimator) {
+    auto* e = dynamic_cast<PoseEstimator*>(c.get());
+    if (!e) throw Error(ExitCode::kPlugin, label + " is not a pose_estimator");
+    c.release();
+    c = std::make_unique<GuardedEstimator>(std::unique_ptr<PoseEstimator>(e), label);
+  }
+  return *components_.emplace(key, std::move(c)).first->second;
+}
+
+FeatureDetector& StageContext::Detector(const std::string& name, const Value& params) {
+  return static_cast<FeatureDetector&>(Make(kind::kFeatureDetector, name, params));
+}
+
+PoseEstimator& StageContext::Estimator(const std::string& name, const Value& params) {
+  return static_cast<PoseEstimator&>(Make(kind::kPoseEstimator, name, params));
+}
+
+void StageContext::PublishFrame(const std::string& name, const Transform& T_base_frame) {
+  frames_.Set(name, T_base_frame);
+}
+
+void StageContext::BeginCycle(const FrameTree& frames, double time_s, double dt_s) {
+  frames_ = frames;
+  time_s_ = time_s;
+  dt_s_ = dt_s;
+  features_ = Value::Map();
+  errors_ = Value::Map();
+}
+
+void StageContext::EnterStage(const std::string& name, const Value& params, double time_s) {
+  stage_name_ = name;
+  params_ = params;
+  stage_start_s_ = time_s;
+  time_s_ = time_s;
+}
+
+void StageContext::ResetRun() {
+  memory_ = Value::Map();
+  poses_.clear();
+  features_ = Value::Map();
+  errors_ = Value::Map();
+  stage_name_.clear();
+}
+
+}  // namespace vgrasp

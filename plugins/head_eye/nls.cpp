@@ -1,0 +1,210 @@
+// The Ceres parts of the head_eye plugin (kept in one translation unit):
+// shen2007's Z-Y-Z refinement (eq. 21-23) and `refined`, the joint nonlinear
+// least squares over T_head_cam and T_base_pattern.
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "methods.h"
+#include "vgrasp/math/rotation.h"
+
+namespace vgrasp::head_eye {
+namespace {
+
+template <typename T>
+Eigen::Matrix<T, 3, 3> ZyzRotation(const T* zyz) {
+  // eq. 21: R = Rot(z, α) · Rot(y, β) · Rot(z, γ).
+  using std::cos;
+  using std::sin;
+  auto rz = [](const T& a) {
+    Eigen::Matrix<T, 3, 3> R;
+    R << cos(a), -sin(a), T(0), sin(a), cos(a), T(0), T(0), T(0), T(1);
+    return R;
+  };
+  Eigen::Matrix<T, 3, 3> Ry;
+  Ry << cos(zyz[1]), T(0), sin(zyz[1]), T(0), T(1), T(0), -sin(zyz[1]), T(0), cos(zyz[1]);
+  return rz(zyz[0]) * Ry * rz(zyz[2]);
+}
+
+// One term of J (eq. 22): ω_L − R(α, β, γ) ω_R.
+struct AxisResidual {
+  Eigen::Vector3d w_L, w_R;
+  template <typename T>
+  bool operator()(const T* zyz, T* r) const {
+    const Eigen::Matrix<T, 3, 1> d = w_L.cast<T>() - ZyzRotation(zyz) * w_R.cast<T>();
+    r[0] = d[0];
+    r[1] = d[1];
+    r[2] = d[2];
+    return true;
+  }
+};
+
+void TightOptions(ceres::Solver::Options* o, int max_iterations) {
+  o->linear_solver_type = ceres::DENSE_QR;
+  o->max_num_iterations = max_iterations;
+  o->function_tolerance = 1e-16;
+  o->gradient_tolerance = 1e-16;
+  o->parameter_tolerance = 1e-14;
+  o->logging_type = ceres::SILENT;
+  o->num_threads = 1;
+}
+
+// Sample i of `refined`: the predicted pattern pose in the camera,
+// X⁻¹ · T_base_head_i⁻¹ · Y, against the measured T_cam_pattern_i, whitened by
+// the estimated noise (rotation σ in rad; translation σ per camera axis, mm).
+// X = X0 · [Exp(δω_X), δv_X], Y likewise: parameters are local corrections.
+struct SampleResidual {
+  Eigen::Matrix3d R_A, R_X0, R_Y0, R_meas;
+  Eigen::Vector3d t_A, t_X0, t_Y0, t_meas;
+  double inv_sigma_rot;
+  Eigen::Vector3d inv_sigma_t;
+
+  template <typename T>
+  bool operator()(const T* dX, const T* dY, T* r) const {
+    using M3 = Eigen::Matrix<T, 3, 3>;
+    using V3 = Eigen::Matrix<T, 3, 1>;
+    M3 dRX, dRY;
+    ceres::AngleAxisToRotationMatrix(dX, dRX.data());  // column-major, as Eigen
+    ceres::AngleAxisToRotationMatrix(dY, dRY.data());
+    const M3 R_X = R_X0.cast<T>() * dRX;
+    const M3 R_Y = R_Y0.cast<T>() * dRY;
+    const V3 t_X = t_X0.cast<T>() + V3(dX[3], dX[4], dX[5]);
+    const V3 t_Y = t_Y0.cast<T>() + V3(dY[3], dY[4], dY[5]);
+    const M3 R_pred = R_X.transpose() * R_A.cast<T>() * R_Y;
+    const V3 t_pred = R_X.transpose() * (R_A.cast<T>() * t_Y + t_A.cast<T>() - t_X);
+    const M3 R_err = R_meas.transpose().cast<T>() * R_pred;
+    T w[3];
+    ceres::RotationMatrixToAngleAxis(R_err.data(), w);
+    for (int k = 0; k < 3; ++k) r[k] = w[k] * T(inv_sigma_rot);
+    const V3 dt = t_pred - t_meas.cast<T>();
+    for (int k = 0; k < 3; ++k) r[3 + k] = dt[k] * T(inv_sigma_t[k]);
+    return true;
+  }
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  double m = v[mid];
+  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + mid));
+  return m;
+}
+
+struct Residual6 {
+  Eigen::Vector3d rot;  // rad
+  Eigen::Vector3d t;    // mm, camera axes
+};
+
+std::vector<Residual6> CameraResiduals(const std::vector<HeadEyeSample>& samples, const Transform& X,
+                                       const Transform& Y) {
+  std::vector<Residual6> out;
+  for (const auto& s : samples) {
+    const Transform pred = X.inverse() * s.T_base_head.inverse() * Y;
+    Residual6 r;
+    r.rot = AxisAngleFromRotation(s.T_cam_pattern.rotation().transpose() * pred.rotation());
+    r.t = pred.translation() - s.T_cam_pattern.translation();
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+Eigen::Matrix3d ZyzRotationForTest(const Eigen::Vector3d& zyz) { return ZyzRotation(zyz.data()); }
+
+Eigen::Vector3d RefineZyz(const std::vector<AxisPair>& axes, const Eigen::Vector3d& zyz0, int* iterations) {
+  Eigen::Vector3d zyz = zyz0;
+  ceres::Problem problem;
+  for (const auto& a : axes) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AxisResidual, 3, 3>(new AxisResidual{a.w_L, a.w_R}),
+                             nullptr, zyz.data());
+  }
+  ceres::Solver::Options options;
+  TightOptions(&options, 200);
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  if (iterations) *iterations = static_cast<int>(summary.iterations.size());
+  return zyz;
+}
+
+HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options,
+                           const RefinedParams& params) {
+  HeadEyeResult init = SolveShen2007(samples, options, Shen2007Params{});
+  HeadEyeResult result = init;
+  result.method = "refined";
+  if (init.status == CalibrationStatus::kFailed) return result;
+
+  // The motion pairing does not enter: the unknowns are tied to the samples
+  // directly, so every pair is implicitly used (and no pair is counted twice).
+  Transform X = init.T_head_cam;
+  Transform Y = init.T_base_pattern;
+  double scale_mm = 0;  // typical magnitude of the camera translations (for noise floors)
+  for (const auto& s : samples) scale_mm += s.T_cam_pattern.translation().norm() / samples.size();
+  scale_mm = std::max(scale_mm, 1e-12);
+
+  int total_iterations = 0;
+  double sigma_rot = 0;
+  Eigen::Vector3d sigma_t = Eigen::Vector3d::Zero();
+  for (int round = 0; round < std::max(1, params.rounds); ++round) {
+    // Robust noise estimate from the current residuals (1.4826·MAD about 0),
+    // with floors so noise-free data stay well posed. Scaling the input
+    // translations scales σ_t alike: the solution does not depend on units.
+    const std::vector<Residual6> res = CameraResiduals(samples, X, Y);
+    std::vector<double> rot_abs, t_abs[3];
+    for (const auto& r : res) {
+      for (int k = 0; k < 3; ++k) {
+        rot_abs.push_back(std::abs(r.rot[k]));
+        t_abs[k].push_back(std::abs(r.t[k]));
+      }
+    }
+    sigma_rot = std::max(1.4826 * Median(rot_abs), 1e-12);
+    for (int k = 0; k < 3; ++k) sigma_t[k] = std::max(1.4826 * Median(t_abs[k]), 1e-12 * scale_mm);
+
+    double dX[6] = {0, 0, 0, 0, 0, 0}, dY[6] = {0, 0, 0, 0, 0, 0};
+    ceres::Problem problem;
+    for (const auto& s : samples) {
+      const Transform A = s.T_base_head.inverse();
+      auto* f = new SampleResidual{A.rotation(),
+                                   X.rotation(),
+                                   Y.rotation(),
+                                   s.T_cam_pattern.rotation(),
+                                   A.translation(),
+                                   X.translation(),
+                                   Y.translation(),
+                                   s.T_cam_pattern.translation(),
+                                   1.0 / sigma_rot,
+                                   sigma_t.cwiseInverse()};
+      ceres::LossFunction* loss = nullptr;
+      const double a = params.loss_scale;
+      if (params.loss == "huber") loss = new ceres::HuberLoss(a);
+      else if (params.loss == "cauchy") loss = new ceres::CauchyLoss(a);
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SampleResidual, 6, 6, 6>(f), loss, dX, dY);
+    }
+    ceres::Solver::Options opts;
+    TightOptions(&opts, params.max_iterations);
+    ceres::Solver::Summary summary;
+    ceres::Solve(opts, &problem, &summary);
+    total_iterations += static_cast<int>(summary.iterations.size());
+    X = MakeTransform(X.rotation() * RotationFromAxisAngle(Eigen::Vector3d(dX[0], dX[1], dX[2])),
+                      X.translation() + Eigen::Vector3d(dX[3], dX[4], dX[5]));
+    Y = MakeTransform(Y.rotation() * RotationFromAxisAngle(Eigen::Vector3d(dY[0], dY[1], dY[2])),
+                      Y.translation() + Eigen::Vector3d(dY[3], dY[4], dY[5]));
+  }
+  result.T_head_cam = X;
+  result.T_base_pattern = Y;
+  FinishHeadEyeResult(samples, &result, /*keep_base_pattern=*/true);
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "joint NLS over T_head_cam and T_base_pattern from shen2007, %s loss, %d rounds, %d iterations; "
+                "noise estimate %.3g deg, [%.3g %.3g %.3g] mm",
+                params.loss.c_str(), std::max(1, params.rounds), total_iterations, DegFromRad(sigma_rot), sigma_t[0],
+                sigma_t[1], sigma_t[2]);
+  result.message = buf;
+  return result;
+}
+
+}  // namespace vgrasp::head_eye

@@ -1,0 +1,54 @@
+// The five classic methods through cv::calibrateHandEye. Convention mapping:
+// gripper2base = T_base_head, target2cam = T_cam_pattern, cam2gripper =
+// T_head_cam. OpenCV forms the motion pairs itself (every pair i < j in 4.x),
+// so HeadEyeOptions::pairing does not apply to these methods.
+#include "methods.h"
+#include "vgrasp/math/rotation.h"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>  // after Eigen (methods.h)
+
+namespace vgrasp::head_eye {
+
+HeadEyeResult SolveOpenCv(const std::vector<HeadEyeSample>& samples, int method, const std::string& name) {
+  HeadEyeResult result;
+  result.method = name;
+  if (!Precheck(samples, HeadEyeOptions{}, &result)) return result;
+  std::vector<cv::Mat> R_g2b, t_g2b, R_t2c, t_t2c;
+  for (const auto& s : samples) {
+    cv::Mat R, t;
+    cv::eigen2cv(Eigen::Matrix3d(s.T_base_head.rotation()), R);
+    cv::eigen2cv(Eigen::Vector3d(s.T_base_head.translation()), t);
+    R_g2b.push_back(R);
+    t_g2b.push_back(t);
+    cv::eigen2cv(Eigen::Matrix3d(s.T_cam_pattern.rotation()), R);
+    cv::eigen2cv(Eigen::Vector3d(s.T_cam_pattern.translation()), t);
+    R_t2c.push_back(R);
+    t_t2c.push_back(t);
+  }
+  cv::Mat R_c2g, t_c2g;
+  try {
+    cv::calibrateHandEye(R_g2b, t_g2b, R_t2c, t_t2c, R_c2g, t_c2g,
+                         static_cast<cv::HandEyeCalibrationMethod>(method));
+  } catch (const cv::Exception& e) {
+    result.status = CalibrationStatus::kFailed;
+    result.message = std::string("cv::calibrateHandEye failed: ") + e.what();
+    return result;
+  }
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  cv::cv2eigen(R_c2g, R);
+  cv::cv2eigen(t_c2g, t);
+  if (!R.allFinite() || !t.allFinite()) {
+    result.status = CalibrationStatus::kFailed;
+    result.message = "cv::calibrateHandEye returned NaN";
+    return result;
+  }
+  result.T_head_cam = MakeTransform(Orthonormalize(R), t);
+  FinishHeadEyeResult(samples, &result);
+  result.status = CalibrationStatus::kOk;
+  result.message = "cv::calibrateHandEye (OpenCV " CV_VERSION "), all pairs formed by OpenCV";
+  return result;
+}
+
+}  // namespace vgrasp::head_eye

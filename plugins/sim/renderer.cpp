@@ -1,0 +1,664 @@
+// Software renderer: see renderer.h for the pipeline and docs/algorithms.md
+// ("Simulator rendering") for the choices.
+#include "renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "vgrasp/error.h"
+
+namespace vgrasp::sim {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kNear = 1.0f;  // mm: hits closer than this are ignored
+constexpr int kNoRegion = -1;
+
+// ---------------------------------------------------------------- scene prep
+
+// A primitive expressed in the camera frame, in floats, ready for ray tests.
+struct Prep {
+  ShapeKind kind;
+  int index;
+  const Material* material;
+  float o[3];              // shape origin in camera
+  float ex[3], ey[3], ez[3];
+  float ex_o, ey_o, ez_o;  // axis · origin
+  float hx, hy, r, len;
+  float bounds[4];         // normalised xmin, xmax, ymin, ymax
+};
+
+inline float Dot3(const float* a, float x, float y) { return a[0] * x + a[1] * y + a[2]; }
+
+// Hit distance along the ray (x, y, 1) (t in units of z, i.e. the hit's depth), or +inf.
+inline float HitRect(const Prep& p, float x, float y) {
+  const float den = Dot3(p.ez, x, y);
+  const float t = p.ez_o / den;
+  const float s = t * Dot3(p.ex, x, y) - p.ex_o;
+  const float w = t * Dot3(p.ey, x, y) - p.ey_o;
+  const bool hit = (t > kNear) & (std::fabs(s) <= p.hx) & (std::fabs(w) <= p.hy);
+  return hit ? t : kInf;
+}
+
+inline float HitDisc(const Prep& p, float x, float y) {
+  const float den = Dot3(p.ez, x, y);
+  const float t = p.ez_o / den;
+  const float s = t * Dot3(p.ex, x, y) - p.ex_o;
+  const float w = t * Dot3(p.ey, x, y) - p.ey_o;
+  const bool hit = (t > kNear) & (s * s + w * w <= p.r * p.r);
+  return hit ? t : kInf;
+}
+
+// Cylinder: origin O and direction D in the cylinder's frame; side surface only.
+inline float HitCylinder(const Prep& p, float x, float y, bool* inside = nullptr) {
+  const float Ox = -p.ex_o, Oy = -p.ey_o, Oz = -p.ez_o;
+  const float Dx = Dot3(p.ex, x, y), Dy = Dot3(p.ey, x, y), Dz = Dot3(p.ez, x, y);
+  const float A = Dx * Dx + Dy * Dy;
+  if (A < 1e-12f) return kInf;
+  const float B = 2 * (Ox * Dx + Oy * Dy);
+  const float C = Ox * Ox + Oy * Oy - p.r * p.r;
+  const float disc = B * B - 4 * A * C;
+  if (disc < 0) return kInf;
+  const float sq = std::sqrt(disc);
+  const float t1 = (-B - sq) / (2 * A);
+  const float h1 = Oz + t1 * Dz;
+  if (t1 > kNear && h1 >= 0 && h1 <= p.len) {
+    if (inside) *inside = false;
+    return t1;
+  }
+  const float t2 = (-B + sq) / (2 * A);
+  const float h2 = Oz + t2 * Dz;
+  if (t2 > kNear && h2 >= 0 && h2 <= p.len) {
+    if (inside) *inside = true;
+    return t2;
+  }
+  return kInf;
+}
+
+inline float HitSphere(const Prep& p, float x, float y) {
+  // |t r - c|² = R², r = (x, y, 1).
+  const float A = x * x + y * y + 1;
+  const float B = -2 * (x * p.o[0] + y * p.o[1] + p.o[2]);
+  const float C = p.o[0] * p.o[0] + p.o[1] * p.o[1] + p.o[2] * p.o[2] - p.r * p.r;
+  const float disc = B * B - 4 * A * C;
+  if (disc < 0) return kInf;
+  const float t = (-B - std::sqrt(disc)) / (2 * A);
+  return t > kNear ? t : kInf;
+}
+
+inline float Hit(const Prep& p, float x, float y) {
+  switch (p.kind) {
+    case ShapeKind::kRect: return HitRect(p, x, y);
+    case ShapeKind::kDisc: return HitDisc(p, x, y);
+    case ShapeKind::kCylinder: return HitCylinder(p, x, y);
+    case ShapeKind::kSphere: return HitSphere(p, x, y);
+  }
+  return kInf;
+}
+
+void SetBoundsFull(Prep& p) {
+  p.bounds[0] = p.bounds[2] = -kInf;
+  p.bounds[1] = p.bounds[3] = kInf;
+}
+
+// Bounds of points (camera frame) projected to z = 1; polygon clipped at z = near.
+bool ProjectBounds(const std::vector<Eigen::Vector3d>& poly, bool is_polygon, Prep& p) {
+  std::vector<Eigen::Vector3d> pts;
+  const double near = kNear;
+  if (is_polygon) {
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const Eigen::Vector3d& a = poly[i];
+      const Eigen::Vector3d& b = poly[(i + 1) % poly.size()];
+      if (a.z() >= near) pts.push_back(a);
+      if ((a.z() >= near) != (b.z() >= near)) {
+        const double s = (near - a.z()) / (b.z() - a.z());
+        pts.push_back(a + s * (b - a));
+      }
+    }
+    if (pts.empty()) return false;
+  } else {
+    for (const auto& a : poly) {
+      if (a.z() < near) {
+        SetBoundsFull(p);
+        return true;
+      }
+    }
+    pts = poly;
+  }
+  float b[4] = {kInf, -kInf, kInf, -kInf};
+  for (const auto& a : pts) {
+    const float x = static_cast<float>(a.x() / a.z()), y = static_cast<float>(a.y() / a.z());
+    b[0] = std::min(b[0], x);
+    b[1] = std::max(b[1], x);
+    b[2] = std::min(b[2], y);
+    b[3] = std::max(b[3], y);
+  }
+  // Float rounding margin.
+  const float m = 1e-5f;
+  p.bounds[0] = b[0] - m - 1e-6f * std::fabs(b[0]);
+  p.bounds[1] = b[1] + m + 1e-6f * std::fabs(b[1]);
+  p.bounds[2] = b[2] - m - 1e-6f * std::fabs(b[2]);
+  p.bounds[3] = b[3] + m + 1e-6f * std::fabs(b[3]);
+  return true;
+}
+
+std::vector<Prep> PrepareScene(const Scene& scene, const Transform& T_world_cam) {
+  const Transform T_cam_world = T_world_cam.inverse();
+  std::vector<Prep> out;
+  out.reserve(scene.primitives().size());
+  const auto& prims = scene.primitives();
+  for (size_t i = 0; i < prims.size(); ++i) {
+    const Primitive& s = prims[i];
+    if (!s.visible) continue;
+    const Transform T_cam_shape = T_cam_world * s.T_world_shape;
+    const Eigen::Matrix3d R = T_cam_shape.linear();
+    const Eigen::Vector3d o = T_cam_shape.translation();
+    Prep p;
+    p.kind = s.kind;
+    p.index = static_cast<int>(i);
+    p.material = &s.material;
+    for (int k = 0; k < 3; ++k) {
+      p.o[k] = static_cast<float>(o[k]);
+      p.ex[k] = static_cast<float>(R(k, 0));
+      p.ey[k] = static_cast<float>(R(k, 1));
+      p.ez[k] = static_cast<float>(R(k, 2));
+    }
+    p.ex_o = static_cast<float>(R.col(0).dot(o));
+    p.ey_o = static_cast<float>(R.col(1).dot(o));
+    p.ez_o = static_cast<float>(R.col(2).dot(o));
+    p.hx = static_cast<float>(s.half_x);
+    p.hy = static_cast<float>(s.half_y);
+    p.r = static_cast<float>(s.radius);
+    p.len = static_cast<float>(s.length);
+    std::vector<Eigen::Vector3d> pts;
+    bool polygon = false;
+    switch (s.kind) {
+      case ShapeKind::kRect:
+        polygon = true;
+        for (const auto& c : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 1),
+                              Eigen::Vector2d(-1, 1)})
+          pts.push_back(T_cam_shape * Eigen::Vector3d(c.x() * s.half_x, c.y() * s.half_y, 0));
+        break;
+      case ShapeKind::kDisc:
+        polygon = true;  // the disc's circumscribed square
+        for (const auto& c : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 1),
+                              Eigen::Vector2d(-1, 1)})
+          pts.push_back(T_cam_shape * Eigen::Vector3d(c.x() * s.radius, c.y() * s.radius, 0));
+        break;
+      case ShapeKind::kCylinder:
+      case ShapeKind::kSphere: {
+        const double z0 = s.kind == ShapeKind::kSphere ? -s.radius : 0;
+        const double z1 = s.kind == ShapeKind::kSphere ? s.radius : s.length;
+        for (double x : {-s.radius, s.radius})
+          for (double y : {-s.radius, s.radius})
+            for (double z : {z0, z1}) pts.push_back(T_cam_shape * Eigen::Vector3d(x, y, z));
+        break;
+      }
+    }
+    if (!ProjectBounds(pts, polygon, p)) continue;
+    out.push_back(p);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- textures, noise
+
+// Tileable 256x256 value noise in [-1, 1] (fixed, independent of the seed).
+const std::vector<float>& NoiseTexture() {
+  static const std::vector<float> tex = [] {
+    constexpr int N = 256, G = 16;  // lattice every 16 texels
+    std::mt19937_64 rng(20070101);
+    std::vector<float> lattice(G * G);
+    for (auto& v : lattice) v = static_cast<float>((rng() >> 11) * (1.0 / 9007199254740992.0)) * 2 - 1;
+    std::vector<float> t(N * N);
+    for (int y = 0; y < N; ++y)
+      for (int x = 0; x < N; ++x) {
+        const float fx = x / float(N / G), fy = y / float(N / G);
+        const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+        const float ax = fx - x0, ay = fy - y0;
+        const float sx = ax * ax * (3 - 2 * ax), sy = ay * ay * (3 - 2 * ay);
+        auto L = [&](int i, int j) { return lattice[(j % G) * G + (i % G)]; };
+        const float v = (1 - sy) * ((1 - sx) * L(x0, y0) + sx * L(x0 + 1, y0)) +
+                        sy * ((1 - sx) * L(x0, y0 + 1) + sx * L(x0 + 1, y0 + 1));
+        // Add a finer octave so the floor has texture at close range too.
+        t[y * N + x] = v;
+      }
+    std::vector<float> out(N * N);
+    for (int y = 0; y < N; ++y)
+      for (int x = 0; x < N; ++x)
+        out[y * N + x] = 0.7f * t[y * N + x] + 0.3f * t[((y * 5) % N) * N + (x * 5) % N];
+    return out;
+  }();
+  return tex;
+}
+
+// Standard normal samples (Box–Muller on mt19937_64, whose output is specified).
+const std::vector<float>& GaussianTable() {
+  static const std::vector<float> table = [] {
+    constexpr size_t N = 1u << 20;
+    std::vector<float> t(N);
+    std::mt19937_64 rng(0x5EED5EEDull);
+    auto uniform = [&] { return ((rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
+    for (size_t i = 0; i < N; i += 2) {
+      const double r = std::sqrt(-2 * std::log(uniform())), a = 2 * M_PI * uniform();
+      t[i] = static_cast<float>(r * std::cos(a));
+      t[i + 1] = static_cast<float>(r * std::sin(a));
+    }
+    return t;
+  }();
+  return table;
+}
+
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// ---------------------------------------------------------------- shading
+
+struct ShadeResult {
+  float rgb[3];
+  int region;
+};
+
+inline ShadeResult Shade(const Prep& p, float x, float y, float t, const float* light_cam,
+                         const Light& light, const Eigen::Vector3f& background) {
+  ShadeResult out;
+  if (!(t < kInf)) {
+    out.rgb[0] = background[0];
+    out.rgb[1] = background[1];
+    out.rgb[2] = background[2];
+    out.region = kNoRegion;
+    return out;
+  }
+  const float P[3] = {t * x, t * y, t};
+  float n[3];
+  float u = 0, v = 0;  // texture coordinates (mm)
+  switch (p.kind) {
+    case ShapeKind::kRect:
+    case ShapeKind::kDisc: {
+      n[0] = p.ez[0], n[1] = p.ez[1], n[2] = p.ez[2];
+      const float s = t * Dot3(p.ex, x, y) - p.ex_o;
+      const float w = t * Dot3(p.ey, x, y) - p.ey_o;
+      u = p.kind == ShapeKind::kRect ? s + p.hx : s;
+      v = p.kind == ShapeKind::kRect ? w + p.hy : w;
+      break;
+    }
+    case ShapeKind::kCylinder: {
+      const float Lx = t * Dot3(p.ex, x, y) - p.ex_o, Ly = t * Dot3(p.ey, x, y) - p.ey_o;
+      const float Lz = t * Dot3(p.ez, x, y) - p.ez_o;
+      for (int k = 0; k < 3; ++k) n[k] = (p.ex[k] * Lx + p.ey[k] * Ly) / p.r;
+      u = std::atan2(Ly, Lx) * p.r;
+      v = Lz;
+      break;
+    }
+    case ShapeKind::kSphere: {
+      for (int k = 0; k < 3; ++k) n[k] = (P[k] - p.o[k]) / p.r;
+      u = P[0] - p.o[0];
+      v = P[1] - p.o[1];
+      break;
+    }
+  }
+  // Face the camera (two-sided surfaces; the inside of a tube).
+  if (n[0] * x + n[1] * y + n[2] > 0) n[0] = -n[0], n[1] = -n[1], n[2] = -n[2];
+  const float lambert = std::max(0.f, n[0] * light_cam[0] + n[1] * light_cam[1] + n[2] * light_cam[2]);
+  const Material& m = *p.material;
+  const float shade = static_cast<float>(light.ambient) + static_cast<float>(light.diffuse) * lambert;
+  out.region = p.index * 2;
+  const float* albedo = m.albedo.data();
+  float mod = 1.f;
+  if (m.texture == TextureKind::kChecker) {
+    const int i = static_cast<int>(std::floor(u / m.cell_mm));
+    const int j = static_cast<int>(std::floor(v / m.cell_mm));
+    if ((i + j) & 1) {
+      albedo = m.albedo2.data();
+      out.region += 1;
+    }
+  } else if (m.texture == TextureKind::kNoise) {
+    const float scale = 256.f / (m.cell_mm * 16.f);  // one lattice cell per cell_mm
+    const int i = static_cast<int>(std::floor(u * scale)) & 255;
+    const int j = static_cast<int>(std::floor(v * scale)) & 255;
+    mod = 1.f + m.noise_amplitude * NoiseTexture()[j * 256 + i];
+  }
+  for (int k = 0; k < 3; ++k) out.rgb[k] = albedo[k] * mod * shade + m.emission;
+  return out;
+}
+
+// Nearest hit over a candidate list.
+inline float Nearest(const std::vector<Prep>& preps, const std::vector<int>& cand, float x, float y,
+                     int* which) {
+  float best = kInf;
+  int b = -1;
+  for (int c : cand) {
+    const float t = Hit(preps[c], x, y);
+    if (t < best) best = t, b = c;
+  }
+  *which = b;
+  return best;
+}
+
+// One noiseless linear-light render (RGB floats, 0..1 nominal) into `rgb`.
+void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_world_cam,
+                  const RenderOptions& opt, std::vector<float>& rgb) {
+  const int W = table.width, H = table.height;
+  const std::vector<Prep> preps = PrepareScene(scene, T_world_cam);
+  const Eigen::Vector3d l_cam =
+      (T_world_cam.linear().transpose() * scene.light.direction_to_light_in_world).normalized();
+  const float light_cam[3] = {static_cast<float>(l_cam.x()), static_cast<float>(l_cam.y()),
+                              static_cast<float>(l_cam.z())};
+  rgb.assign(static_cast<size_t>(W) * H * 3, 0.f);
+  std::vector<int> region(static_cast<size_t>(W) * H, kNoRegion);
+  std::vector<std::vector<int>> tile_cands(static_cast<size_t>(table.tiles_x) * table.tiles_y);
+  std::vector<float> depth(RayTable::kTile * RayTable::kTile);
+  std::vector<int> who(RayTable::kTile * RayTable::kTile);
+
+  for (int ty = 0; ty < table.tiles_y; ++ty) {
+    for (int tx = 0; tx < table.tiles_x; ++tx) {
+      const int tile = ty * table.tiles_x + tx;
+      const float* tb = &table.tile_bounds[tile * 4];
+      std::vector<int>& cand = tile_cands[tile];
+      for (size_t i = 0; i < preps.size(); ++i) {
+        const float* b = preps[i].bounds;
+        if (b[1] < tb[0] || b[0] > tb[1] || b[3] < tb[2] || b[2] > tb[3]) continue;
+        cand.push_back(static_cast<int>(i));
+      }
+      const int u0 = tx * RayTable::kTile, v0 = ty * RayTable::kTile;
+      const int u1 = std::min(W, u0 + RayTable::kTile), v1 = std::min(H, v0 + RayTable::kTile);
+      const int tw = u1 - u0;
+      // Visibility: nearest primitive per pixel centre, one primitive at a time
+      // over the tile's pixels (a tight loop the compiler can vectorise).
+      std::fill(depth.begin(), depth.end(), kInf);
+      std::fill(who.begin(), who.end(), -1);
+      for (int c : cand) {
+        const Prep& p = preps[c];
+        for (int v = v0; v < v1; ++v) {
+          const float* rx = &table.cx[static_cast<size_t>(v) * W + u0];
+          const float* ry = &table.cy[static_cast<size_t>(v) * W + u0];
+          float* d = &depth[(v - v0) * RayTable::kTile];
+          int* w = &who[(v - v0) * RayTable::kTile];
+          switch (p.kind) {
+            case ShapeKind::kRect:
+              for (int i = 0; i < tw; ++i) {
+                const float t = HitRect(p, rx[i], ry[i]);
+                const bool closer = t < d[i];
+                d[i] = closer ? t : d[i];
+                w[i] = closer ? c : w[i];
+              }
+              break;
+            default:
+              for (int i = 0; i < tw; ++i) {
+                const float t = Hit(p, rx[i], ry[i]);
+                if (t < d[i]) d[i] = t, w[i] = c;
+              }
+          }
+        }
+      }
+      for (int v = v0; v < v1; ++v) {
+        for (int u = u0; u < u1; ++u) {
+          const size_t pix = static_cast<size_t>(v) * W + u;
+          const int k = (v - v0) * RayTable::kTile + (u - u0);
+          const int c = who[k];
+          ShadeResult s;
+          if (c < 0) {
+            s.rgb[0] = scene.background[0], s.rgb[1] = scene.background[1], s.rgb[2] = scene.background[2];
+            s.region = kNoRegion;
+          } else {
+            s = Shade(preps[c], table.cx[pix], table.cy[pix], depth[k], light_cam, scene.light,
+                      scene.background);
+          }
+          rgb[pix * 3 + 0] = s.rgb[0];
+          rgb[pix * 3 + 1] = s.rgb[1];
+          rgb[pix * 3 + 2] = s.rgb[2];
+          region[pix] = s.region;
+        }
+      }
+    }
+  }
+  if (!opt.antialias || table.samples <= 1) return;
+
+  // Edge pixels: region differs from the right or lower neighbour; both get
+  // re-rendered with the sub-samples (box filter over the pixel).
+  std::vector<uint8_t> edge(static_cast<size_t>(W) * H, 0);
+  for (int v = 0; v < H; ++v) {
+    for (int u = 0; u < W; ++u) {
+      const size_t p = static_cast<size_t>(v) * W + u;
+      if (u + 1 < W && region[p] != region[p + 1]) edge[p] = edge[p + 1] = 1;
+      if (v + 1 < H && region[p] != region[p + W]) edge[p] = edge[p + W] = 1;
+      if (u + 1 < W && v + 1 < H && region[p] != region[p + W + 1]) edge[p] = edge[p + W + 1] = 1;
+    }
+  }
+  const int S = table.samples;
+  const float inv = 1.f / S;
+  for (int v = 0; v < H; ++v) {
+    const int ty = v / RayTable::kTile;
+    for (int u = 0; u < W; ++u) {
+      const size_t p = static_cast<size_t>(v) * W + u;
+      if (!edge[p]) continue;
+      const std::vector<int>& cand = tile_cands[ty * table.tiles_x + u / RayTable::kTile];
+      float acc[3] = {0, 0, 0};
+      for (int k = 0; k < S; ++k) {
+        const float x = table.sx[p * S + k], y = table.sy[p * S + k];
+        int which;
+        const float t = Nearest(preps, cand, x, y, &which);
+        ShadeResult s;
+        if (which < 0) {
+          s.rgb[0] = scene.background[0], s.rgb[1] = scene.background[1], s.rgb[2] = scene.background[2];
+        } else {
+          s = Shade(preps[which], x, y, t, light_cam, scene.light, scene.background);
+        }
+        acc[0] += s.rgb[0], acc[1] += s.rgb[1], acc[2] += s.rgb[2];
+      }
+      rgb[p * 3 + 0] = acc[0] * inv;
+      rgb[p * 3 + 1] = acc[1] * inv;
+      rgb[p * 3 + 2] = acc[2] * inv;
+    }
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- ray table
+
+RayTable RayTable::Build(const CameraModel& camera, int samples) {
+  if (samples != 1 && samples != 4 && samples != 8 && samples != 16)
+    throw Error(ExitCode::kConfig, "antialias samples must be 1, 4, 8 or 16 (got " +
+                                       std::to_string(samples) + ")");
+  RayTable t;
+  t.width = camera.width();
+  t.height = camera.height();
+  t.samples = samples;
+  const size_t n = static_cast<size_t>(t.width) * t.height;
+  t.cx.resize(n);
+  t.cy.resize(n);
+  // Sub-sample offsets: every sample in its own row and column (n-rooks), so a
+  // near-vertical or near-horizontal edge is resolved to 1/samples of a pixel.
+  std::vector<int> perm;
+  if (samples == 4) perm = {1, 3, 0, 2};  // rotated grid
+  else if (samples == 8) perm = {0, 4, 7, 5, 2, 6, 1, 3};
+  else if (samples == 16) for (int k = 0; k < 16; ++k) perm.push_back((k * 5) % 16);
+  else perm = {0};
+  for (int k = 0; k < samples; ++k) {
+    t.sub_offsets.push_back(static_cast<float>((k + 0.5) / samples - 0.5));
+    t.sub_offsets.push_back(static_cast<float>((perm[k] + 0.5) / samples - 0.5));
+  }
+  t.sx.resize(n * samples);
+  t.sy.resize(n * samples);
+  auto ray = [&](double u, double v, float* x, float* y) {
+    const Eigen::Vector3d r = camera.Unproject({u, v});
+    const bool ok = std::isfinite(r.x()) && std::isfinite(r.y()) && std::fabs(r.z() - 1) < 1e-6;
+    // A pixel the model cannot unproject looks at nothing (background).
+    *x = ok ? static_cast<float>(r.x()) : 1e6f;
+    *y = ok ? static_cast<float>(r.y()) : 1e6f;
+  };
+  for (int v = 0; v < t.height; ++v) {
+    for (int u = 0; u < t.width; ++u) {
+      const size_t p = static_cast<size_t>(v) * t.width + u;
+      ray(u, v, &t.cx[p], &t.cy[p]);
+      for (int k = 0; k < samples; ++k)
+        ray(u + t.sub_offsets[2 * k], v + t.sub_offsets[2 * k + 1], &t.sx[p * samples + k],
+            &t.sy[p * samples + k]);
+    }
+  }
+  t.tiles_x = (t.width + kTile - 1) / kTile;
+  t.tiles_y = (t.height + kTile - 1) / kTile;
+  t.tile_bounds.assign(static_cast<size_t>(t.tiles_x) * t.tiles_y * 4, 0.f);
+  for (int ty = 0; ty < t.tiles_y; ++ty) {
+    for (int tx = 0; tx < t.tiles_x; ++tx) {
+      float b[4] = {kInf, -kInf, kInf, -kInf};
+      auto grow = [&](float x, float y) {
+        b[0] = std::min(b[0], x), b[1] = std::max(b[1], x);
+        b[2] = std::min(b[2], y), b[3] = std::max(b[3], y);
+      };
+      for (int v = ty * kTile; v < std::min(t.height, (ty + 1) * kTile); ++v)
+        for (int u = tx * kTile; u < std::min(t.width, (tx + 1) * kTile); ++u) {
+          const size_t p = static_cast<size_t>(v) * t.width + u;
+          grow(t.cx[p], t.cy[p]);
+          for (int k = 0; k < samples; ++k) grow(t.sx[p * samples + k], t.sy[p * samples + k]);
+        }
+      std::copy(b, b + 4, &t.tile_bounds[(ty * t.tiles_x + tx) * 4]);
+    }
+  }
+  return t;
+}
+
+// ---------------------------------------------------------------- frame
+
+Image Render(const Scene& scene, const RayTable& table, const Transform& T_world_cam,
+             const RenderOptions& opt, const Transform* T_world_cam_end) {
+  VGRASP_CHECK(!table.empty());
+  const int W = table.width, H = table.height;
+  std::vector<float> rgb;
+  const int steps = (T_world_cam_end && opt.blur_steps > 1) ? opt.blur_steps : 1;
+  if (steps == 1) {
+    RenderLinear(scene, table, T_world_cam, opt, rgb);
+  } else {
+    std::vector<float> one;
+    const Eigen::Quaterniond q0(T_world_cam.linear()), q1(T_world_cam_end->linear());
+    for (int s = 0; s < steps; ++s) {
+      const double a = steps == 1 ? 0 : static_cast<double>(s) / (steps - 1);
+      Transform T = Transform::Identity();
+      T.linear() = q0.slerp(a, q1).toRotationMatrix();
+      T.translation() = (1 - a) * T_world_cam.translation() + a * T_world_cam_end->translation();
+      RenderLinear(scene, table, T, opt, one);
+      if (rgb.empty()) rgb.assign(one.size(), 0.f);
+      for (size_t i = 0; i < one.size(); ++i) rgb[i] += one[i] / steps;
+    }
+  }
+  const int C = opt.grayscale ? 1 : 3;
+  Image img(W, H, C);
+  uint8_t* out = img.data();
+  const float gain = static_cast<float>(255.0 * opt.exposure);
+  const std::vector<float>& gauss = GaussianTable();
+  const size_t mask = gauss.size() - 1;
+  size_t noise_pos = SplitMix64(opt.seed * 0x9E3779B97F4A7C15ull ^ SplitMix64(opt.frame_index)) & mask;
+  const float sigma = static_cast<float>(opt.noise_sigma);
+  const size_t n = static_cast<size_t>(W) * H;
+  for (size_t p = 0; p < n; ++p) {
+    const float r = rgb[p * 3], g = rgb[p * 3 + 1], b = rgb[p * 3 + 2];
+    if (C == 1) {
+      float val = gain * (0.299f * r + 0.587f * g + 0.114f * b);
+      if (sigma > 0) val += sigma * gauss[noise_pos++ & mask];
+      out[p] = static_cast<uint8_t>(std::clamp(val + 0.5f, 0.f, 255.f));
+    } else {
+      // BGR order (vgrasp::Image's convention).
+      const float ch[3] = {b, g, r};
+      for (int k = 0; k < 3; ++k) {
+        float val = gain * ch[k];
+        if (sigma > 0) val += sigma * gauss[noise_pos++ & mask];
+        out[p * 3 + k] = static_cast<uint8_t>(std::clamp(val + 0.5f, 0.f, 255.f));
+      }
+    }
+  }
+  return img;
+}
+
+// ---------------------------------------------------------------- scene building
+
+int Scene::AddRect(const std::string& name, const Transform& T, double hx, double hy, const Material& m) {
+  Primitive p;
+  p.name = name;
+  p.kind = ShapeKind::kRect;
+  p.T_world_shape = T;
+  p.half_x = hx;
+  p.half_y = hy;
+  p.material = m;
+  prims_.push_back(p);
+  return static_cast<int>(prims_.size()) - 1;
+}
+
+int Scene::AddDisc(const std::string& name, const Transform& T, double radius, const Material& m) {
+  Primitive p;
+  p.name = name;
+  p.kind = ShapeKind::kDisc;
+  p.T_world_shape = T;
+  p.radius = radius;
+  p.material = m;
+  prims_.push_back(p);
+  return static_cast<int>(prims_.size()) - 1;
+}
+
+int Scene::AddCylinder(const std::string& name, const Transform& T, double radius, double length,
+                       const Material& m, bool caps) {
+  Primitive p;
+  p.name = name;
+  p.kind = ShapeKind::kCylinder;
+  p.T_world_shape = T;
+  p.radius = radius;
+  p.length = length;
+  p.material = m;
+  prims_.push_back(p);
+  const int index = static_cast<int>(prims_.size()) - 1;
+  if (caps) {
+    AddDisc(name + "/cap0", T, radius, m);
+    Transform T1 = T;
+    T1.translation() = T * Eigen::Vector3d(0, 0, length);
+    AddDisc(name + "/cap1", T1, radius, m);
+  }
+  return index;
+}
+
+int Scene::AddSphere(const std::string& name, const Transform& T, double radius, const Material& m) {
+  Primitive p;
+  p.name = name;
+  p.kind = ShapeKind::kSphere;
+  p.T_world_shape = T;
+  p.radius = radius;
+  p.material = m;
+  prims_.push_back(p);
+  return static_cast<int>(prims_.size()) - 1;
+}
+
+void Scene::AddBox(const std::string& name, const Transform& T, const Eigen::Vector3d& size,
+                   const Material& m) {
+  const Eigen::Vector3d h = size / 2;
+  auto face = [&](const char* tag, const Eigen::Matrix3d& R, double offset, double hx, double hy) {
+    Transform F = Transform::Identity();
+    F.linear() = R;
+    F.translation() = R.col(2) * offset;
+    AddRect(name + "/" + tag, T * F, hx, hy, m);
+  };
+  Eigen::Matrix3d Rz = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d Rx;  // face normal +x: columns y, z, x
+  Rx << 0, 0, 1, 1, 0, 0, 0, 1, 0;
+  Eigen::Matrix3d Ry;  // face normal +y: columns z, x, y
+  Ry << 0, 1, 0, 0, 0, 1, 1, 0, 0;
+  face("+z", Rz, h.z(), h.x(), h.y());
+  face("-z", Rz, -h.z(), h.x(), h.y());
+  face("+x", Rx, h.x(), h.y(), h.z());
+  face("-x", Rx, -h.x(), h.y(), h.z());
+  face("+y", Ry, h.y(), h.z(), h.x());
+  face("-y", Ry, -h.y(), h.z(), h.x());
+}
+
+int Scene::Find(const std::string& name) const {
+  for (size_t i = 0; i < prims_.size(); ++i)
+    if (prims_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace vgrasp::sim

@@ -1,0 +1,9 @@
+# Camera models, rig files, triangulation, camera file import/export, the
+# camera CLI and calibration. Tests that create cameras need the camera_models
+# plugin; calibration tests need camera_calibration too.
+vgrasp_add_test(camera_model_tests SOURCES test_camera_models.cpp LINK ${OpenCV_LIBS})
+add_dependencies(camera_model_tests camera_models)
+
+
+vgrasp_add_test(camera_rig_tests SOURCES test_rig_file.cpp test_cli_camera.cpp)
+add_dependencies(camera_rig_tests camera_models)

@@ -1,0 +1,31 @@
+# Installs the build into a temporary prefix, builds docs/examples/hello_plugin
+# against it with find_package(vgrasp), then has the INSTALLED vgrasp load the
+# plugin through --plugin-path and create its component.
+file(REMOVE_RECURSE "${WORK_DIR}")
+set(prefix "${WORK_DIR}/prefix")
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(last_out "${out}" PARENT_SCOPE)
+endfunction()
+run(${CMAKE_COMMAND} --install "${BINARY_DIR}" --prefix "${prefix}")
+run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/docs/examples/hello_plugin" -B "${WORK_DIR}/build"
+    -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
+if(NOT EXISTS "${WORK_DIR}/build/hello_plugin.so")
+  message(FATAL_ERROR "plugin library not built")
+endif()
+run("${prefix}/bin/vgrasp" plugins --json --plugin-path "${WORK_DIR}/build")
+string(FIND "${last_out}" "\"name\":\"brightest_pixel\"" found)
+if(found EQUAL -1)
+  message(FATAL_ERROR "installed vgrasp did not list the out-of-tree component:\n${last_out}")
+endif()
+run("${prefix}/bin/vgrasp" plugins --plugin-path "${WORK_DIR}/build"
+    --create feature_detector/brightest_pixel --params "{min_level: 10}" --json)
+string(FIND "${last_out}" "\"created\":true" created)
+if(created EQUAL -1)
+  message(FATAL_ERROR "could not create the out-of-tree component:\n${last_out}")
+endif()
+message(STATUS "out-of-tree plugin built, listed and created")

@@ -1,0 +1,3 @@
+vgrasp_add_test(engine_safety_test SOURCES safety_layer_test.cpp)
+vgrasp_add_test(engine_scheduler_test SOURCES scheduler_test.cpp)
+vgrasp_add_test(engine_engine_test SOURCES engine_test.cpp)

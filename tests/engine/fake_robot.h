@@ -1,0 +1,89 @@
+// Test doubles for the engine: a kinematic fake robot backend (integrates the
+// commanded velocities exactly) and a small believed robot model with a 2-joint
+// neck and two 6-joint arms. Shared by tests/engine and tests/stages.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "vgrasp/engine/robot_model.h"
+#include "vgrasp/math/rotation.h"
+#include "vgrasp/robot/robot_backend.h"
+
+namespace vgrasp::testing {
+
+inline DhChain FakeArm(double side) {  // side +1 left, -1 right
+  std::vector<DhLink> links = {
+      {.a = 0, .alpha = -M_PI / 2, .d = 0, .offset = 0, .q_min = -2.5, .q_max = 2.5, .q_dot_max = 1.0},
+      {.a = 0, .alpha = M_PI / 2, .d = 0, .offset = 0, .q_min = -2.5, .q_max = 2.5, .q_dot_max = 1.0},
+      {.a = 0, .alpha = -M_PI / 2, .d = 300, .offset = 0, .q_min = -2.5, .q_max = 2.5, .q_dot_max = 1.0},
+      {.a = 0, .alpha = M_PI / 2, .d = 0, .offset = 0, .q_min = -2.5, .q_max = 2.5, .q_dot_max = 1.0},
+      {.a = 0, .alpha = -M_PI / 2, .d = 280, .offset = 0, .q_min = -2.5, .q_max = 2.5, .q_dot_max = 1.5},
+      {.a = 0, .alpha = 0, .d = 100, .offset = 0, .q_min = -2.5, .q_max = 2.5, .q_dot_max = 1.5},
+  };
+  // Shoulder 200 mm to the side, arm pointing forward (x) at q = 0.
+  const Transform T_base_shoulder = MakeTransform(RotY(M_PI / 2), Eigen::Vector3d(0, side * 200, 0));
+  return DhChain(links, T_base_shoulder);
+}
+
+inline RobotModel FakeModel() {
+  RobotModel m;
+  m.neck = DhChain({{.a = 0, .alpha = M_PI / 2, .d = 150, .offset = 0, .q_min = -1.5, .q_max = 1.5, .q_dot_max = 1.5},
+                    {.a = 80, .alpha = 0, .d = 0, .offset = 0, .q_min = -0.8, .q_max = 0.8, .q_dot_max = 1.5}});
+  m.arms = {FakeArm(+1), FakeArm(-1)};
+  m.T_head_cam = MakeTransform(RotationFromZyz({-M_PI / 2, M_PI / 2, -M_PI / 2}), Eigen::Vector3d(50, 0, 30));
+  return m;
+}
+
+inline Eigen::VectorXd FakeArmStart() {
+  Eigen::VectorXd q(6);
+  q << 0.2, 0.3, 0.1, 1.0, 0.1, 0.2;
+  return q;
+}
+
+class FakeBackend : public RobotBackend {
+ public:
+  void Reset(uint64_t) override {
+    clock_.Reset();
+    obs_ = Observation();
+    for (auto& a : obs_.arms) {
+      a.q = FakeArmStart();
+      a.q_dot = Eigen::VectorXd::Zero(6);
+    }
+    applied.clear();
+  }
+  Observation Observe() override {
+    obs_.time_s = clock_.Now();
+    ++observe_calls;
+    if (throw_on_observe) throw std::runtime_error("fake backend failure");
+    return obs_;
+  }
+  void Apply(const Command& c) override {
+    applied.push_back(c);
+    obs_.base_velocity = c.base_velocity;
+    obs_.neck_q_dot = c.neck_q_dot;
+    for (int i = 0; i < 2; ++i)
+      obs_.arms[i].q_dot = c.arm_q_dot[i].size() ? c.arm_q_dot[i] : Eigen::VectorXd::Zero(6);
+  }
+  void Advance(double dt) override {
+    const double yaw = obs_.base_pose.z();
+    obs_.base_pose.x() += dt * (std::cos(yaw) * obs_.base_velocity.x() - std::sin(yaw) * obs_.base_velocity.y());
+    obs_.base_pose.y() += dt * (std::sin(yaw) * obs_.base_velocity.x() + std::cos(yaw) * obs_.base_velocity.y());
+    obs_.base_pose.z() += dt * obs_.base_velocity.z();
+    obs_.neck_q += dt * obs_.neck_q_dot;
+    for (auto& a : obs_.arms) a.q += dt * a.q_dot;
+    clock_.Advance(dt);
+  }
+  Clock& clock() override { return clock_; }
+
+  Observation& state() { return obs_; }
+  std::vector<Command> applied;
+  int observe_calls = 0;
+  bool throw_on_observe = false;
+
+ private:
+  SimulatedClock clock_;
+  Observation obs_;
+};
+
+}  // namespace vgrasp::testing

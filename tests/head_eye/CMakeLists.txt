@@ -1,0 +1,3 @@
+# Head-eye calibration tests (issue 4).
+vgrasp_add_test(head_eye_methods_test SOURCES test_head_eye_methods.cpp)
+add_dependencies(head_eye_methods_test head_eye)

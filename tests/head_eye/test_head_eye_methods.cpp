@@ -1,0 +1,309 @@
+// head_eye_calibrator components, dataset I/O and diagnostics, on exact and
+// noisy synthetic data and on the chapter's Table 2.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include "head_eye_synthetic.h"
+#include "test_util.h"
+#include "vgrasp/calib/head_eye_calibrator.h"
+#include "vgrasp/calib/head_eye_dataset.h"
+#include "vgrasp/calib/head_eye_diagnostics.h"
+#include "vgrasp/io/yaml.h"
+#include "vgrasp/plugin/registry.h"
+
+namespace vgrasp {
+namespace {
+
+using testing::MakeSyntheticHeadEye;
+using testing::SyntheticHeadEyeOptions;
+
+const Registry& Reg() {
+  static bool loaded = [] {
+    Registry::Default().AddSearchPath(VGRASP_PLUGIN_DIR);
+    Registry::Default().Load();
+    return true;
+  }();
+  (void)loaded;
+  return Registry::Default();
+}
+
+const std::vector<std::string> kMethods = {"shen2007",   "refined", "tsai_lenz", "park_martin",
+                                           "horaud",     "andreff", "daniilidis"};
+
+HeadEyeResult Solve(const std::string& method, const std::vector<HeadEyeSample>& s,
+                  MotionPairing pairing = MotionPairing::kConsecutive, const Value& params = Value::Map()) {
+  auto c = Reg().Create<HeadEyeCalibrator>(method, params);
+  HeadEyeOptions o;
+  o.pairing = pairing;
+  return c->Calibrate(s, o);
+}
+
+TEST(HeadEyeCalibrator, AllSevenMethodsAreRegistered) {
+  for (const auto& m : kMethods) EXPECT_NE(Reg().Find(kind::kHeadEyeCalibrator, m), nullptr) << m;
+}
+
+// Exact data: every method must recover T_head_cam to 1e-6 deg and 1e-6 mm
+// (the bar; double precision leaves ~1e-9 on these magnitudes).
+TEST(HeadEyeCalibrator, NoiseFreeEveryMethodRecoversTruth) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    SyntheticHeadEyeOptions o;
+    o.seed = seed;
+    o.motions = 8;
+    const auto data = MakeSyntheticHeadEye(o);
+    for (const auto& m : kMethods) {
+      for (auto pairing : {MotionPairing::kConsecutive, MotionPairing::kAll}) {
+        const HeadEyeResult r = Solve(m, data.samples, pairing);
+        ASSERT_NE(r.status, CalibrationStatus::kFailed) << m << ": " << r.message;
+        const PoseDifference d = ComparePoses(data.T_head_cam, r.T_head_cam);
+        EXPECT_LT(DegFromRad(d.rotation_rad), 1e-6) << m << " seed " << seed;
+        EXPECT_LT(d.translation_mm, 1e-6) << m << " seed " << seed;
+        const PoseDifference dp = ComparePoses(data.T_base_pattern, r.T_base_pattern);
+        EXPECT_LT(dp.translation_mm, 1e-6) << m;
+        EXPECT_LT(r.rms_translation_mm, 1e-6) << m;
+        EXPECT_TRUE(FindOutlierSamples(r.residuals).empty()) << m;
+      }
+    }
+  }
+}
+
+// Three samples (two motions) are enough: shen2007 adds the cross product of
+// the two axes as the third equation of eq. 20.
+TEST(HeadEyeCalibrator, Shen2007SolvesFromThreeSamples) {
+  SyntheticHeadEyeOptions o;
+  o.motions = 2;
+  const auto data = MakeSyntheticHeadEye(o);
+  for (const std::string m : {"shen2007", "refined"}) {
+    const HeadEyeResult r = Solve(m, data.samples);
+    const PoseDifference d = ComparePoses(data.T_head_cam, r.T_head_cam);
+    EXPECT_LT(DegFromRad(d.rotation_rad), 1e-6) << m;
+    EXPECT_LT(d.translation_mm, 1e-6) << m;
+  }
+}
+
+TEST(HeadEyeCalibrator, Shen2007WithoutZyzRefinementIsExactOnExactData) {
+  const auto data = MakeSyntheticHeadEye({});
+  Value p = Value::Map();
+  p.Set("refine_zyz", false);
+  const HeadEyeResult r = Solve("shen2007", data.samples, MotionPairing::kConsecutive, p);
+  EXPECT_LT(DegFromRad(ComparePoses(data.T_head_cam, r.T_head_cam).rotation_rad), 1e-6);
+}
+
+// The Z-Y-Z refinement must help (or at least not hurt) the orthonormalised
+// linear estimate on noisy data: J is what eq. 22 minimises.
+TEST(HeadEyeCalibrator, ZyzRefinementDoesNotWorsenRotation) {
+  double lin = 0, ref = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    SyntheticHeadEyeOptions o;
+    o.seed = seed;
+    o.rot_noise_deg = 0.3;
+    o.trans_noise_mm = 1;
+    const auto data = MakeSyntheticHeadEye(o);
+    Value p = Value::Map();
+    p.Set("refine_zyz", false);
+    lin += ComparePoses(data.T_head_cam, Solve("shen2007", data.samples, MotionPairing::kConsecutive, p).T_head_cam)
+               .rotation_rad;
+    ref += ComparePoses(data.T_head_cam, Solve("shen2007", data.samples).T_head_cam).rotation_rad;
+  }
+  EXPECT_LE(ref, lin * 1.05);  // 5 %: 20 trials are a small sample
+}
+
+// With noise, `refined` must be at least as accurate as the best OpenCV
+// method (median over seeds; the benchmark covers all noise levels).
+TEST(HeadEyeCalibrator, RefinedBeatsOpenCvMethodsOnNoisyData) {
+  std::map<std::string, std::vector<double>> rot, tr;
+  for (unsigned seed = 1; seed <= 15; ++seed) {
+    SyntheticHeadEyeOptions o;
+    o.seed = seed;
+    o.motions = 10;
+    o.rot_noise_deg = 0.2;
+    o.trans_noise_mm = 1.0;
+    const auto data = MakeSyntheticHeadEye(o);
+    for (const auto& m : kMethods) {
+      const PoseDifference d = ComparePoses(data.T_head_cam, Solve(m, data.samples).T_head_cam);
+      rot[m].push_back(d.rotation_rad);
+      tr[m].push_back(d.translation_mm);
+    }
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  for (const auto& m : kMethods) {
+    if (m == "refined" || m == "shen2007") continue;
+    EXPECT_LE(median(rot["refined"]), median(rot[m])) << m;
+    EXPECT_LE(median(tr["refined"]), median(tr[m])) << m;
+  }
+}
+
+// Chapter Table 2 row 1: T_h1 · T_m · T_c1 = T_p1 (eq. 8). The OCR'd numbers
+// are rounded to 4 digits (rotations) and 0.1 mm; 0.05 mm is the bar
+// (the spec measured 0.03 mm).
+TEST(HeadEyeCalibrator, ChapterTable2Row1ReproducesTp1) {
+  auto T = [](std::initializer_list<double> v) {
+    Eigen::Matrix<double, 3, 4, Eigen::RowMajor> M;
+    std::copy(v.begin(), v.end(), M.data());
+    return MakeTransform(Orthonormalize(M.block<3, 3>(0, 0)), M.col(3));
+  };
+  const Transform T_h1 = T({0.0162, -0.1186, 0.9928, 1100.3, 0.9269, -0.3706, -0.0594, -275.3, 0.3749, 0.9212,
+                            0.1040, 357.7});
+  const Transform T_c1 =
+      T({0.9989, 0.0195, -0.0418, 2.0, -0.0362, 0.8924, -0.4497, -9.0, 0.0286, 0.4508, 0.8922, 320.4});
+  const Transform T_m = T({-0.0217, -0.6649, -0.7466, 55.1906, -0.0426, 0.7467, -0.6638, -97.8522, 0.9989, 0.0174,
+                           -0.0446, 26.0224});
+  const Transform T_p1 = T({0.9989, -0.0437, 0.0152, 1148.50, -0.0439, -0.9990, 0.0092, -323.55, 0.0148, -0.0098,
+                            -0.9998, 0.02});
+  const Transform T_p = T_h1 * T_m * T_c1;
+  EXPECT_LT((T_p.translation() - T_p1.translation()).norm(), 0.05);
+  EXPECT_LT(DegFromRad(RotationDistance(T_p.rotation(), T_p1.rotation())), 0.1);  // 4-digit rounding
+}
+
+// Eye-to-hand: camera fixed in the base, pattern on the hand. The dataset's
+// conversion makes X = T_base_cam and the constant T_hand_pattern.
+TEST(HeadEyeDataset, EyeToHandFormSolvesFixedCamera) {
+  const auto eih = MakeSyntheticHeadEye({});
+  // Reuse the generator's transforms as T_base_cam and T_hand_pattern.
+  const Transform T_base_cam = eih.T_base_pattern;
+  const Transform T_hand_pattern = eih.T_head_cam;
+  std::vector<HeadEyeSample> eth;
+  for (const auto& s : eih.samples) {
+    HeadEyeSample e;
+    e.T_base_head = s.T_base_head;  // the hand's pose in the base
+    e.T_cam_pattern = T_base_cam.inverse() * s.T_base_head * T_hand_pattern;
+    eth.push_back(e);
+  }
+  const auto solved = EyeInHandForm(eth, HeadEyeSetup::kEyeToHand);
+  for (const std::string m : {"refined", "shen2007", "park_martin"}) {
+    const HeadEyeResult r = Solve(m, solved);
+    EXPECT_LT(ComparePoses(T_base_cam, r.T_head_cam).translation_mm, 1e-6) << m;
+    EXPECT_LT(ComparePoses(T_hand_pattern, r.T_base_pattern).translation_mm, 1e-6) << m;
+  }
+}
+
+TEST(HeadEyeDataset, RoundTripThroughYaml) {
+  testing::TempDir dir;
+  HeadEyeDataset ds;
+  ds.samples = MakeSyntheticHeadEye({}).samples;
+  ds.setup = HeadEyeSetup::kEyeToHand;
+  SaveHeadEyeDataset(dir / "d.yaml", ds, false);
+  const HeadEyeDataset back = LoadHeadEyeDataset(dir / "d.yaml");
+  ASSERT_EQ(back.samples.size(), ds.samples.size());
+  EXPECT_EQ(back.setup, HeadEyeSetup::kEyeToHand);
+  for (size_t i = 0; i < ds.samples.size(); ++i) {
+    EXPECT_LT(ComparePoses(ds.samples[i].T_cam_pattern, back.samples[i].T_cam_pattern).translation_mm, 1e-9);
+    EXPECT_LT(ComparePoses(ds.samples[i].T_base_head, back.samples[i].T_base_head).rotation_rad, 1e-12);
+  }
+  EXPECT_THROW(SaveHeadEyeDataset(dir / "d.yaml", ds, false), Error);  // no overwrite without force
+}
+
+// Metres in, millimetres inside: the same data in m and mm give the same
+// answer (ViSP 3.5 moves by ~1 mm / 0.4° here; we must not move at all).
+TEST(HeadEyeDataset, UnitsMetresAndMillimetresGiveTheSameResult) {
+  SyntheticHeadEyeOptions o;
+  o.rot_noise_deg = 0.2;
+  o.trans_noise_mm = 1;
+  HeadEyeDataset ds;
+  ds.samples = MakeSyntheticHeadEye(o).samples;
+  Value doc = HeadEyeDatasetToValue(ds);
+  Value doc_m = Value::Map();
+  doc_m.Set("units", "m");
+  Value list = Value::List();
+  for (const auto& s : ds.samples) {
+    Value item = Value::Map();
+    Transform a = s.T_base_head, b = s.T_cam_pattern;
+    a.translation() /= 1000;
+    b.translation() /= 1000;
+    item.Set("T_base_head", TransformToValue(a));
+    item.Set("T_cam_pattern", TransformToValue(b));
+    list.Append(item);
+  }
+  doc_m.Set("samples", list);
+  const auto mm = HeadEyeDatasetFromValue(ParseYaml(ToYaml(doc)), "mm").samples;
+  const auto m = HeadEyeDatasetFromValue(ParseYaml(ToYaml(doc_m)), "m").samples;
+  for (const auto& method : kMethods) {
+    const PoseDifference d = ComparePoses(Solve(method, mm).T_head_cam, Solve(method, m).T_head_cam);
+    EXPECT_LT(d.translation_mm, 1e-6) << method;
+    EXPECT_LT(DegFromRad(d.rotation_rad), 1e-6) << method;
+  }
+}
+
+TEST(HeadEyeDiagnostics, NamesTheCorruptedSample) {
+  SyntheticHeadEyeOptions o;
+  o.motions = 15;
+  o.rot_noise_deg = 0.1;
+  o.trans_noise_mm = 0.5;
+  auto data = MakeSyntheticHeadEye(o);
+  // Sample 6's camera pose 20° off, as in camodocal's example set.
+  data.samples[6].T_cam_pattern.linear() =
+      data.samples[6].T_cam_pattern.rotation() * RotationFromAxisAngle(Eigen::Vector3d(0, RadFromDeg(20), 0));
+  const HeadEyeResult r = Solve("refined", data.samples);
+  EXPECT_EQ(FindOutlierSamples(r.residuals), std::vector<int>{6});
+  // The robust loss keeps the answer close to the truth despite the outlier.
+  EXPECT_LT(DegFromRad(ComparePoses(data.T_head_cam, r.T_head_cam).rotation_rad), 0.3);
+}
+
+TEST(HeadEyeDiagnostics, ReportsAxesAnglesAndConditioning) {
+  const auto data = MakeSyntheticHeadEye({});
+  const HeadEyeDiagnostics d = DiagnoseHeadEyeData(data.samples, {});
+  EXPECT_EQ(d.num_samples, 11);
+  EXPECT_EQ(d.num_motions, 10);
+  EXPECT_GT(d.max_axis_angle_deg, 45);
+  EXPECT_LE(d.min_axis_angle_deg, d.max_axis_angle_deg);
+  EXPECT_GT(d.min_motion_angle_deg, 5);
+  EXPECT_GE(d.rotation_condition, 1);
+  EXPECT_LT(d.rotation_condition, 100);
+  EXPECT_TRUE(d.warnings.empty());
+  HeadEyeOptions all;
+  all.pairing = MotionPairing::kAll;
+  EXPECT_EQ(DiagnoseHeadEyeData(data.samples, all).num_motions, 55);
+}
+
+// Degenerate-but-solvable: axes only 5° apart give a result plus a warning.
+TEST(HeadEyeDiagnostics, WarnsOnNearlyParallelAxes) {
+  const auto base = MakeSyntheticHeadEye({});
+  std::vector<HeadEyeSample> s;
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Vector3d axis = (Eigen::Vector3d(0, 0, 1) + 0.04 * (i % 2) * Eigen::Vector3d(1, 0, 0)).normalized();
+    HeadEyeSample smp;
+    smp.T_base_head = MakeTransform(RotationFromAxisAngle(RadFromDeg(25.0 * i) * axis), Eigen::Vector3d(i * 10, 0, 0));
+    smp.T_cam_pattern = base.T_head_cam.inverse() * smp.T_base_head.inverse() * base.T_base_pattern;
+    s.push_back(smp);
+  }
+  const HeadEyeDiagnostics d = DiagnoseHeadEyeData(s, {});
+  EXPECT_LT(d.max_axis_angle_deg, 10);
+  ASSERT_FALSE(d.warnings.empty());
+  EXPECT_NE(d.warnings[0].find("axes span only"), std::string::npos);
+  EXPECT_NO_THROW(CheckHeadEyeSolvable(s, {}));
+}
+
+TEST(HeadEyeDiagnostics, ParallelAxesAndTooFewSamplesAreErrors) {
+  const auto base = MakeSyntheticHeadEye({});
+  std::vector<HeadEyeSample> s;
+  for (int i = 0; i < 5; ++i) {
+    HeadEyeSample smp;
+    smp.T_base_head = MakeTransform(RotZ(RadFromDeg(20.0 * i)), Eigen::Vector3d(0, 0, 0));
+    smp.T_cam_pattern = base.T_head_cam.inverse() * smp.T_base_head.inverse() * base.T_base_pattern;
+    s.push_back(smp);
+  }
+  try {
+    CheckHeadEyeSolvable(s, {});
+    FAIL() << "parallel axes accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDegenerate);
+    EXPECT_NE(std::string(e.what()).find("parallel"), std::string::npos);
+  }
+  s.resize(2);
+  try {
+    CheckHeadEyeSolvable(s, {});
+    FAIL() << "two samples accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDegenerate);
+    EXPECT_NE(std::string(e.what()).find("at least 3 samples"), std::string::npos);
+  }
+  // The plugins report it as a status, not an exception.
+  EXPECT_EQ(Solve("refined", s).status, CalibrationStatus::kFailed);
+}
+
+}  // namespace
+}  // namespace vgrasp

@@ -1,0 +1,3 @@
+# Perception tests (issue 6). Synthetic images come from perception_fixtures.h
+# (test fixtures: ray-cast marks + OpenCV clutter), until the simulator renders.
+vgrasp_add_test(perception_rectangle_pose SOURCES test_rectangle_pose.cpp LINK ${OpenCV_LIBS})

@@ -1,0 +1,30 @@
+// SceneView — the console's 3-D view (VTK): floor grid and labelled axes for
+// named frames (T_world_<frame>, mm). Heavy VTK headers stay in the .cpp.
+#pragma once
+
+#include <QWidget>
+
+#include <memory>
+#include <string>
+
+#include "vgrasp/math/rigid_transform.h"
+
+namespace vgrasp::ui {
+
+class SceneView : public QWidget {
+  Q_OBJECT
+ public:
+  explicit SceneView(QWidget* parent = nullptr);
+  ~SceneView() override;
+  // Adds or moves the axes of `frame`; `length_mm` is the axis length.
+  void SetFrame(const std::string& frame, const Transform& T_world_frame, double length_mm = 150);
+  void ResetCamera();
+  void Render();
+  int frame_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vgrasp::ui
