@@ -29,6 +29,7 @@ struct HeadEyeCliOptions {
   std::string setup;  // empty: from the file/format
   std::string format = "auto";
   std::string out;
+  std::vector<std::string> params;  // KEY=VALUE for the (single) method
 };
 
 std::string Num(double x, int precision = 4) {
@@ -144,9 +145,19 @@ int RunHeadEye(const HeadEyeCliOptions& opts, const Context& ctx) {
   CheckHeadEyeSolvable(samples, options);  // throws Error(kDegenerate)
   const HeadEyeDiagnostics diag = DiagnoseHeadEyeData(samples, options);
 
+  Value params = Value::Map();
+  for (const auto& kv : opts.params) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw Error(ExitCode::kUsage, "--param expects KEY=VALUE, got \"" + kv + "\"");
+    params.Set(kv.substr(0, eq), ParseYaml(kv.substr(eq + 1), "--param " + kv));
+  }
+  if (!opts.params.empty() && methods.size() > 1)
+    throw Error(ExitCode::kUsage, "--param applies to one method; not with --method all");
+
   std::vector<HeadEyeResult> results;
   for (const auto& name : methods) {
-    auto calib = reg.Create<HeadEyeCalibrator>(name);
+    auto calib = reg.Create<HeadEyeCalibrator>(name, params);
     HeadEyeResult r = calib->Calibrate(samples, options);
     if (r.method.empty()) r.method = name;
     results.push_back(r);
@@ -257,6 +268,7 @@ Action SetupHeadEye(CLI::App& app, Context& ctx) {
   app.add_option("--format", opts->format, "Input format (default: detected)")
       ->check(CLI::IsMember({"auto", "vgrasp", "visp", "moveit", "camodocal"}));
   app.add_option("--out", opts->out, "Write the result (YAML, mm)");
+  app.add_option("--param", opts->params, "Method parameter KEY=VALUE (repeatable; see vgrasp plugins -v)");
   AddForceFlag(app, ctx);
   AddJsonFlag(app, ctx);
   return [opts, &ctx] { return RunHeadEye(*opts, ctx); };

@@ -36,13 +36,18 @@ class Refined : public HeadEyeCalibrator {
     params_.loss_scale = p.GetDouble("loss_scale", 4.0);
     params_.rounds = static_cast<int>(p.GetInt("rounds", 3));
     params_.max_iterations = static_cast<int>(p.GetInt("max_iterations", 100));
+    params_.per_axis_noise = p.GetBool("per_axis_noise", true);
+    params_.base_frame = p.GetString("residual_frame", "camera") == "base";
   }
   static ParamSchema Schema() {
     ParamSchema s;
     s.String("loss", "huber", "robust loss on each sample's whitened residual", {"huber", "cauchy", "none"})
         .Number("loss_scale", 4.0, "robust loss scale, in units of the estimated noise")
         .Integer("rounds", 3, "noise re-estimation rounds")
-        .Integer("max_iterations", 100, "Levenberg-Marquardt iterations per round");
+        .Integer("max_iterations", 100, "Levenberg-Marquardt iterations per round")
+        .Bool("per_axis_noise", true, "estimate the translation noise per axis (else one value)")
+        .String("residual_frame", "camera", "compare each sample's pattern pose in the camera or in the base",
+                {"camera", "base"});
     return s;
   }
   HeadEyeResult Calibrate(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options) const override {

@@ -61,6 +61,7 @@ struct SampleResidual {
   Eigen::Vector3d t_A, t_X0, t_Y0, t_meas;
   double inv_sigma_rot;
   Eigen::Vector3d inv_sigma_t;
+  bool base_frame;  // residual of T_base_pattern_i vs Y (base axes) instead of T_cam_pattern_i
 
   template <typename T>
   bool operator()(const T* dX, const T* dY, T* r) const {
@@ -73,6 +74,20 @@ struct SampleResidual {
     const M3 R_Y = R_Y0.cast<T>() * dRY;
     const V3 t_X = t_X0.cast<T>() + V3(dX[3], dX[4], dX[5]);
     const V3 t_Y = t_Y0.cast<T>() + V3(dY[3], dY[4], dY[5]);
+    if (base_frame) {
+      // T_base_head · X · T_cam_pattern_i against Y; T_base_head = A⁻¹.
+      const M3 R_B = R_A.transpose().cast<T>();
+      const V3 t_B = -(R_A.transpose() * t_A).cast<T>();
+      const M3 R_E = R_B * R_X * R_meas.cast<T>();
+      const V3 t_E = R_B * (R_X * t_meas.cast<T>() + t_X) + t_B;
+      const M3 R_err = R_Y.transpose() * R_E;
+      T w[3];
+      ceres::RotationMatrixToAngleAxis(R_err.data(), w);
+      for (int k = 0; k < 3; ++k) r[k] = w[k] * T(inv_sigma_rot);
+      const V3 dt = t_E - t_Y;
+      for (int k = 0; k < 3; ++k) r[3 + k] = dt[k] * T(inv_sigma_t[k]);
+      return true;
+    }
     const M3 R_pred = R_X.transpose() * R_A.cast<T>() * R_Y;
     const V3 t_pred = R_X.transpose() * (R_A.cast<T>() * t_Y + t_A.cast<T>() - t_X);
     const M3 R_err = R_meas.transpose().cast<T>() * R_pred;
@@ -94,15 +109,34 @@ double Median(std::vector<double> v) {
   return m;
 }
 
+// Noise σ from residual entries: RMS of those within 3 MAD-σ (efficient on
+// few samples, yet an outlier sample does not inflate it).
+double RobustSigma(const std::vector<double>& abs_values) {
+  const double s0 = 1.4826 * Median(abs_values);
+  double sum = 0;
+  int n = 0;
+  for (double x : abs_values)
+    if (x <= 3 * s0) sum += x * x, ++n;
+  return n > 0 ? std::sqrt(sum / n) : s0;
+}
+
 struct Residual6 {
   Eigen::Vector3d rot;  // rad
   Eigen::Vector3d t;    // mm, camera axes
 };
 
 std::vector<Residual6> CameraResiduals(const std::vector<HeadEyeSample>& samples, const Transform& X,
-                                       const Transform& Y) {
+                                       const Transform& Y, bool base_frame) {
   std::vector<Residual6> out;
   for (const auto& s : samples) {
+    if (base_frame) {
+      const Transform E = s.T_base_head * X * s.T_cam_pattern;
+      Residual6 r;
+      r.rot = AxisAngleFromRotation(Y.rotation().transpose() * E.rotation());
+      r.t = E.translation() - Y.translation();
+      out.push_back(r);
+      continue;
+    }
     const Transform pred = X.inverse() * s.T_base_head.inverse() * Y;
     Residual6 r;
     r.rot = AxisAngleFromRotation(s.T_cam_pattern.rotation().transpose() * pred.rotation());
@@ -150,10 +184,10 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   double sigma_rot = 0;
   Eigen::Vector3d sigma_t = Eigen::Vector3d::Zero();
   for (int round = 0; round < std::max(1, params.rounds); ++round) {
-    // Robust noise estimate from the current residuals (1.4826·MAD about 0),
+    // Robust noise estimate from the current residuals (RobustSigma),
     // with floors so noise-free data stay well posed. Scaling the input
     // translations scales σ_t alike: the solution does not depend on units.
-    const std::vector<Residual6> res = CameraResiduals(samples, X, Y);
+    const std::vector<Residual6> res = CameraResiduals(samples, X, Y, params.base_frame);
     std::vector<double> rot_abs, t_abs[3];
     for (const auto& r : res) {
       for (int k = 0; k < 3; ++k) {
@@ -161,8 +195,14 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
         t_abs[k].push_back(std::abs(r.t[k]));
       }
     }
-    sigma_rot = std::max(1.4826 * Median(rot_abs), 1e-12);
-    for (int k = 0; k < 3; ++k) sigma_t[k] = std::max(1.4826 * Median(t_abs[k]), 1e-12 * scale_mm);
+    sigma_rot = std::max(RobustSigma(rot_abs), 1e-12);
+    for (int k = 0; k < 3; ++k) sigma_t[k] = std::max(RobustSigma(t_abs[k]), 1e-12 * scale_mm);
+    if (!params.per_axis_noise) {
+      std::vector<double> all(t_abs[0]);
+      all.insert(all.end(), t_abs[1].begin(), t_abs[1].end());
+      all.insert(all.end(), t_abs[2].begin(), t_abs[2].end());
+      sigma_t.setConstant(std::max(RobustSigma(all), 1e-12 * scale_mm));
+    }
 
     double dX[6] = {0, 0, 0, 0, 0, 0}, dY[6] = {0, 0, 0, 0, 0, 0};
     ceres::Problem problem;
@@ -177,7 +217,8 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
                                    Y.translation(),
                                    s.T_cam_pattern.translation(),
                                    1.0 / sigma_rot,
-                                   sigma_t.cwiseInverse()};
+                                   sigma_t.cwiseInverse(),
+                                   params.base_frame};
       ceres::LossFunction* loss = nullptr;
       const double a = params.loss_scale;
       if (params.loss == "huber") loss = new ceres::HuberLoss(a);

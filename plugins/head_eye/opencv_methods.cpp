@@ -15,16 +15,18 @@ HeadEyeResult SolveOpenCv(const std::vector<HeadEyeSample>& samples, int method,
   result.method = name;
   if (!Precheck(samples, HeadEyeOptions{}, &result)) return result;
   std::vector<cv::Mat> R_g2b, t_g2b, R_t2c, t_t2c;
+  // Fresh cv::Mat per entry: eigen2cv writes into an existing buffer, and the
+  // vectors would otherwise all share one.
+  auto mat = [](const auto& eigen) {
+    cv::Mat m;
+    cv::eigen2cv(eigen, m);
+    return m;
+  };
   for (const auto& s : samples) {
-    cv::Mat R, t;
-    cv::eigen2cv(Eigen::Matrix3d(s.T_base_head.rotation()), R);
-    cv::eigen2cv(Eigen::Vector3d(s.T_base_head.translation()), t);
-    R_g2b.push_back(R);
-    t_g2b.push_back(t);
-    cv::eigen2cv(Eigen::Matrix3d(s.T_cam_pattern.rotation()), R);
-    cv::eigen2cv(Eigen::Vector3d(s.T_cam_pattern.translation()), t);
-    R_t2c.push_back(R);
-    t_t2c.push_back(t);
+    R_g2b.push_back(mat(Eigen::Matrix3d(s.T_base_head.rotation())));
+    t_g2b.push_back(mat(Eigen::Vector3d(s.T_base_head.translation())));
+    R_t2c.push_back(mat(Eigen::Matrix3d(s.T_cam_pattern.rotation())));
+    t_t2c.push_back(mat(Eigen::Vector3d(s.T_cam_pattern.translation())));
   }
   cv::Mat R_c2g, t_c2g;
   try {

@@ -7,3 +7,7 @@ add_dependencies(camera_model_tests camera_models)
 
 vgrasp_add_test(camera_rig_tests SOURCES test_rig_file.cpp test_cli_camera.cpp)
 add_dependencies(camera_rig_tests camera_models)
+
+vgrasp_add_test(camera_geometry_tests SOURCES test_triangulation.cpp test_camera_io.cpp test_undistorter.cpp
+                LINK ${OpenCV_LIBS})
+add_dependencies(camera_geometry_tests camera_models)

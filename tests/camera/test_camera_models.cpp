@@ -72,9 +72,8 @@ TEST_P(CameraModelProperty, RoundTripOverWholeImage) {
   EXPECT_LT(worst, 1e-9) << GetParam().label;
 }
 
-// Analytic Jacobians vs central differences at random points across the field
-// of view. Relative tolerance 1e-6: central differences with h ~ 1e-6 relative
-// have truncation error ~1e-12 relative and rounding error ~1e-10 relative.
+// Analytic Jacobians vs finite differences at random points across the field
+// of view, relative tolerance 1e-6 (step sizes justified below).
 TEST_P(CameraModelProperty, JacobiansMatchFiniteDifferences) {
   const auto cam = MakeCamera(GetParam().model, GetParam().params);
   std::mt19937 rng(7);
@@ -101,16 +100,18 @@ TEST_P(CameraModelProperty, JacobiansMatchFiniteDifferences) {
     const Eigen::VectorXd theta = cam->params();
     auto moved = cam->Clone();
     for (int i = 0; i < theta.size(); ++i) {
-      // Step chosen to move the pixel by ~1e-3 px (parameters span 1e-7 to 1e3).
-      const double h = std::min(1e-3 / std::max(Jk.col(i).norm(), 1e-9), 1e-4 * std::max(1.0, std::abs(theta[i])));
-      Eigen::VectorXd a = theta, b = theta;
-      a[i] += h;
-      b[i] -= h;
-      moved->set_params(a);
-      const Eigen::Vector2d pa = *moved->Project(p);
-      moved->set_params(b);
-      const Eigen::Vector2d pb = *moved->Project(p);
-      const Eigen::Vector2d num = (pa - pb) / (2 * h);
+      // Five-point stencil, h = 1e-3 of the parameter (1e-3 when it is 0):
+      // truncation O((h/scale)^4) stays < 1e-12 even for ku, whose nonlinearity
+      // scale is 1/r^2 ~ 3e-6, and the pixel moves by >1e-7 px, far above the
+      // ~1e-13 px rounding of a projection.
+      const double h = 1e-3 * (theta[i] == 0 ? 1.0 : std::abs(theta[i]));
+      auto at = [&](double delta) {
+        Eigen::VectorXd t = theta;
+        t[i] += delta;
+        moved->set_params(t);
+        return *moved->Project(p);
+      };
+      const Eigen::Vector2d num = (-at(2 * h) + 8 * at(h) - 8 * at(-h) + at(-2 * h)) / (12 * h);
       EXPECT_LT((num - Jk.col(i)).norm(), 1e-6 * std::max(1.0, Jk.col(i).norm()))
           << GetParam().label << " parameter " << cam->param_names()[i];
     }

@@ -107,7 +107,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadRig{"unknown_param", "kv: 3.6959e-7}", "kv: 3.6959e-7, k1: 0.1}", "left.k1", "unknown parameter 'k1'", 3},
         BadRig{"image_size", "[768, 576]", "[768.5, 576]", "image_size", "image_size must be a list of two integers", 2},
         BadRig{"not_orthonormal", "[0.9998, -0.0198", "[0.9898, -0.0198", "T_right_left",
-               "rotation part is not orthonormal", 6, ExitCode::kBadInput},
+               "rotation part is not orthonormal", 6},
         BadRig{"bottom_row", "[0, 0, 0, 1]", "[0, 0, 1, 1]", "T_right_left", "bottom row", 9},
         BadRig{"units", "units: mm", "units: m", "units", "units must be 'mm'", 1},
         BadRig{"size_in_camera", "kv: 3.6927e-7}", "kv: 3.6927e-7, width: 640}", "right.width",

@@ -31,7 +31,14 @@ inline RobotModel FakeModel() {
   m.neck = DhChain({{.a = 0, .alpha = M_PI / 2, .d = 150, .offset = 0, .q_min = -1.5, .q_max = 1.5, .q_dot_max = 1.5},
                     {.a = 80, .alpha = 0, .d = 0, .offset = 0, .q_min = -0.8, .q_max = 0.8, .q_dot_max = 1.5}});
   m.arms = {FakeArm(+1), FakeArm(-1)};
-  m.T_head_cam = MakeTransform(RotationFromZyz({-M_PI / 2, M_PI / 2, -M_PI / 2}), Eigen::Vector3d(50, 0, 30));
+  // Head frame at q = 0: x forward, y up, z right (D-H above). Camera: x right,
+  // y down, z forward.
+  Eigen::Matrix3d R_head_cam;
+  R_head_cam.col(0) = Eigen::Vector3d(0, 0, 1);
+  R_head_cam.col(1) = Eigen::Vector3d(0, -1, 0);
+  R_head_cam.col(2) = Eigen::Vector3d(1, 0, 0);
+  m.T_head_cam = MakeTransform(R_head_cam, Eigen::Vector3d(50, 30, 0));
+  m.T_right_left = MakeTransform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-100, 0, 0));
   return m;
 }
 

@@ -7,5 +7,5 @@ add_executable(gui_console_tests test_console.cpp)
 target_link_libraries(gui_console_tests PRIVATE vgrasp_ui Qt5::Test)
 set_target_properties(gui_console_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
 add_test(NAME gui_console_tests COMMAND gui_console_tests -platform xcb)
-set_tests_properties(gui_console_tests PROPERTIES TIMEOUT 120 LABELS gui
+set_tests_properties(gui_console_tests PROPERTIES TIMEOUT 900 LABELS gui
   ENVIRONMENT "VGRASP_SCREENSHOT_DIR=${PROJECT_BINARY_DIR}/tests")

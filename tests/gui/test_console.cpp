@@ -1,60 +1,167 @@
-// Console smoke tests under Xvfb: the window starts, the VTK view really
-// renders (not blank), and Abort (button, Esc, Space) reaches the status bar.
+// Console tests under Xvfb, driving the real window with QTest: the default
+// scenario runs through its stages to success; abort during approach stops the
+// robot; a recording opens and scrubs; the views are not blank.
 #include <QApplication>
 #include <QImage>
 #include <QPushButton>
+#include <QSlider>
 #include <QSurfaceFormat>
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest/QtTest>
 
+#include <filesystem>
 #include <set>
 
+#include "vgrasp/engine/recorder.h"
+#include "vgrasp_ui/camera_view.h"
+#include "vgrasp_ui/engine_session.h"
 #include "vgrasp_ui/main_window.h"
 #include "vgrasp_ui/scene_view.h"
+#include "vgrasp_ui/stage_panel.h"
+
+using vgrasp::ui::MainWindow;
+
+namespace {
+
+int CountDistinctColours(const QImage& img) {
+  std::set<QRgb> colours;
+  for (int y = 0; y < img.height(); y += 3)
+    for (int x = 0; x < img.width(); x += 3) colours.insert(img.pixel(x, y));
+  return static_cast<int>(colours.size());
+}
+
+int CountRedPixels(const QImage& img) {
+  int red = 0;
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x) {
+      const QColor c = img.pixelColor(x, y);
+      if (c.red() > 120 && c.red() > 2 * c.green() && c.red() > 2 * c.blue()) ++red;
+    }
+  return red;
+}
+
+QString ShotDir() { return qEnvironmentVariable("VGRASP_SCREENSHOT_DIR", "."); }
+
+}  // namespace
 
 class ConsoleTest : public QObject {
   Q_OBJECT
  private slots:
-  void sceneViewRendersSomethingOtherThanBackground() {
-    vgrasp::ui::MainWindow window("valve");
+  void abortWithoutSessionIsHarmless() {
+    MainWindow window;
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
-    QTest::qWait(300);
-    window.scene()->Render();
-    const QImage shot = window.grab().toImage();
-    QVERIFY(shot.width() >= 1000);
-    const QString dir = qEnvironmentVariable("VGRASP_SCREENSHOT_DIR", ".");
-    shot.save(dir + "/console_smoke.png");
-    // The 3-D view shows a gradient background, a grid and frame axes: many
-    // distinct colours. A blank (unrendered) GL widget would be one or two.
-    const QImage view = window.scene()->grab().toImage();
-    std::set<QRgb> colours;
-    for (int y = 0; y < view.height(); y += 3)
-      for (int x = 0; x < view.width(); x += 3) colours.insert(view.pixel(x, y));
-    QVERIFY2(colours.size() > 50, qPrintable(QString("only %1 colours in the 3-D view").arg(colours.size())));
-    // Pure red-ish pixels exist: the x axes of the world and base frames.
-    int red = 0;
-    for (int y = 0; y < view.height(); ++y)
-      for (int x = 0; x < view.width(); ++x) {
-        const QColor c = view.pixelColor(x, y);
-        if (c.red() > 180 && c.green() < 80 && c.blue() < 80) ++red;
-      }
-    QVERIFY2(red > 20, "no frame axes visible in the 3-D view");
-    QCOMPARE(window.scene()->frame_count(), 2);
+    QTest::keyClick(&window, Qt::Key_Escape);
+    QVERIFY(window.log_text().contains("nothing is running"));
   }
 
-  void abortFromButtonAndKeys() {
-    for (int how = 0; how < 3; ++how) {
-      vgrasp::ui::MainWindow window("valve");
-      window.show();
-      QVERIFY(QTest::qWaitForWindowExposed(&window));
-      QVERIFY(!window.status_text().contains("aborted"));
-      if (how == 0) QTest::mouseClick(window.abort_button(), Qt::LeftButton);
-      if (how == 1) QTest::keyClick(&window, Qt::Key_Escape);
-      if (how == 2) QTest::keyClick(&window, Qt::Key_Space);
-      QVERIFY2(window.status_text() == QString::fromUtf8("aborted — robot stopped"),
-               qPrintable(QString("abort path %1 left status '%2'").arg(how).arg(window.status_text())));
+  void badScenarioIsReportedNotCrashed() {
+    MainWindow window;
+    window.show();
+    QVERIFY(!window.OpenScenario("/nonexistent/scenario.yaml"));
+    QVERIFY(window.status_text().contains("error"));
+    QVERIFY(window.log_text().contains("/nonexistent/scenario.yaml"));
+  }
+
+  void defaultScenarioRunsToSuccessThroughEveryStage() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY2(window.OpenScenario("valve"), qPrintable(window.log_text()));
+    window.session()->SetSpeed(0);  // as fast as possible
+    QStringList entered;
+    QImage left_at_search_end;
+    int red_at_search_end = -1;
+    connect(&window, &MainWindow::StageChanged, [&](const QString& stage, const QString& what) {
+      if (what == "entered") entered << stage;
+      if (stage == "search" && what == "done" && red_at_search_end < 0) {
+        // The frame shown when search found the mark: the red mark must be in it.
+        window.Poll();
+        left_at_search_end = window.camera("head_left")->image();
+        red_at_search_end = CountRedPixels(left_at_search_end);
+      }
+    });
+    window.Start();
+    QTRY_VERIFY_WITH_TIMEOUT(window.done(), 240000);
+    QCOMPARE(window.outcome(), QString("success"));
+    for (const char* s : {"search", "approach", "coarse_align", "precise_align", "grasp"}) {
+      QVERIFY2(entered.contains(s), qPrintable("never entered " + QString(s) + "; entered: " + entered.join(",")));
+      QCOMPARE(window.stage_panel()->StateOf(s), QString("done"));
     }
+    QVERIFY2(red_at_search_end > 30, qPrintable(QString("red pixels when search ended: %1").arg(red_at_search_end)));
+    left_at_search_end.save(ShotDir() + "/console_search_found.png");
+    // The 3-D view shows frames (many colours, not a blank GL widget).
+    window.scene()->Render();
+    QVERIFY(CountDistinctColours(window.scene()->grab().toImage()) > 50);
+    QVERIFY(window.scene()->HasFrame("hand_left"));
+    window.grab().save(ShotDir() + "/console_done.png");
+  }
+
+  void abortDuringApproachStopsTheRobot() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY2(window.OpenScenario("valve"), qPrintable(window.log_text()));
+    window.session()->SetSpeed(0);
+    bool in_approach = false;
+    connect(&window, &MainWindow::StageChanged, [&](const QString& stage, const QString& what) {
+      if (stage == "approach" && what == "entered") in_approach = true;
+    });
+    window.Start();
+    QTRY_VERIFY_WITH_TIMEOUT(in_approach || window.done(), 120000);
+    QVERIFY(in_approach);
+    window.session()->Pause();  // hold the engine inside approach, then abort
+    QTest::keyClick(&window, Qt::Key_Escape);
+    QTRY_VERIFY_WITH_TIMEOUT(window.done(), 10000);
+    QCOMPARE(window.status_text(), QString::fromUtf8("aborted — robot stopped"));
+    QCOMPARE(window.stage_panel()->StateOf("approach"), QString("aborted"));
+    QVERIFY(window.session()->last_command().IsZero());
+    QCOMPARE(window.session()->state(), vgrasp::EngineState::kAborted);
+  }
+
+  void opensARecordingAndScrubs() {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(ShotDir().toStdString()) / "gui_recording";
+    fs::remove_all(dir);
+    // A recording written by the real recorder: header, stage events, telemetry.
+    {
+      vgrasp::Recorder rec(dir.string(), vgrasp::RecorderOptions{0.2, 1}, true);
+      vgrasp::Event e;
+      e.type = vgrasp::EventType::kStageEntered;
+      e.stage = "search";
+      e.message = "task start";
+      rec.OnEvent(e);
+      vgrasp::Telemetry t;
+      t.stage = "search";
+      t.time_s = 0.5;
+      t.error_norm = 3;
+      t.frames.Set("base", vgrasp::Transform::Identity());
+      t.frames.Set("hand_left", vgrasp::MakeTransform(Eigen::Matrix3d::Identity(), {300, 200, -100}));
+      vgrasp::Event te;
+      te.type = vgrasp::EventType::kTelemetry;
+      te.time_s = 0.5;
+      te.telemetry = &t;
+      rec.OnEvent(te);
+      vgrasp::Event left;
+      left.type = vgrasp::EventType::kStageLeft;
+      left.stage = "search";
+      left.outcome = "done";
+      left.time_s = 1.0;
+      rec.OnEvent(left);
+      rec.Flush();
+    }
+    MainWindow window;
+    window.show();
+    QVERIFY2(window.OpenRecording(dir.string()), qPrintable(window.log_text()));
+    QVERIFY(window.replay_slider()->isEnabled());
+    QVERIFY(window.replay_slider()->maximum() >= 3);
+    window.replay_slider()->setValue(2);  // the telemetry line
+    QCOMPARE(window.stage_panel()->StateOf("search"), QString("active"));
+    QVERIFY(window.scene()->HasFrame("hand_left"));
+    window.replay_slider()->setValue(window.replay_slider()->maximum());
+    QCOMPARE(window.stage_panel()->StateOf("search"), QString("done"));
+    QVERIFY(!window.OpenRecording("/nonexistent/recording"));
+    QVERIFY(window.log_text().contains("no events.jsonl"));
   }
 };
 

@@ -141,22 +141,30 @@ TEST(HeadEyeCalibrator, RefinedBeatsOpenCvMethodsOnNoisyData) {
 // are rounded to 4 digits (rotations) and 0.1 mm; 0.05 mm is the bar
 // (the spec measured 0.03 mm).
 TEST(HeadEyeCalibrator, ChapterTable2Row1ReproducesTp1) {
+  // The printed (rounded, slightly non-orthonormal) matrices are multiplied as
+  // they are, like the chapter did.
   auto T = [](std::initializer_list<double> v) {
     Eigen::Matrix<double, 3, 4, Eigen::RowMajor> M;
     std::copy(v.begin(), v.end(), M.data());
-    return MakeTransform(Orthonormalize(M.block<3, 3>(0, 0)), M.col(3));
+    Eigen::Matrix4d H = Eigen::Matrix4d::Identity();
+    H.topRows<3>() = M;
+    return H;
   };
-  const Transform T_h1 = T({0.0162, -0.1186, 0.9928, 1100.3, 0.9269, -0.3706, -0.0594, -275.3, 0.3749, 0.9212,
+  const Eigen::Matrix4d T_h1 = T({0.0162, -0.1186, 0.9928, 1100.3, 0.9269, -0.3706, -0.0594, -275.3, 0.3749, 0.9212,
                             0.1040, 357.7});
-  const Transform T_c1 =
+  const Eigen::Matrix4d T_c1 =
       T({0.9989, 0.0195, -0.0418, 2.0, -0.0362, 0.8924, -0.4497, -9.0, 0.0286, 0.4508, 0.8922, 320.4});
-  const Transform T_m = T({-0.0217, -0.6649, -0.7466, 55.1906, -0.0426, 0.7467, -0.6638, -97.8522, 0.9989, 0.0174,
+  const Eigen::Matrix4d T_m = T({-0.0217, -0.6649, -0.7466, 55.1906, -0.0426, 0.7467, -0.6638, -97.8522, 0.9989, 0.0174,
                            -0.0446, 26.0224});
-  const Transform T_p1 = T({0.9989, -0.0437, 0.0152, 1148.50, -0.0439, -0.9990, 0.0092, -323.55, 0.0148, -0.0098,
+  const Eigen::Matrix4d T_p1 = T({0.9989, -0.0437, 0.0152, 1148.50, -0.0439, -0.9990, 0.0092, -323.55, 0.0148, -0.0098,
                             -0.9998, 0.02});
-  const Transform T_p = T_h1 * T_m * T_c1;
-  EXPECT_LT((T_p.translation() - T_p1.translation()).norm(), 0.05);
-  EXPECT_LT(DegFromRad(RotationDistance(T_p.rotation(), T_p1.rotation())), 0.1);  // 4-digit rounding
+  const Eigen::Matrix4d T_p = T_h1 * T_m * T_c1;  // eq. 8
+  EXPECT_LT((T_p.block<3, 1>(0, 3) - T_p1.block<3, 1>(0, 3)).norm(), 0.05);
+  // Rotation: 4-digit entries, so agreement to ~1e-3 per entry.
+  EXPECT_LT((T_p.block<3, 3>(0, 0) - T_p1.block<3, 3>(0, 0)).cwiseAbs().maxCoeff(), 2e-3);
+  // The same chain through our typed transforms.
+  const Transform Tp = TransformFromMatrix(T_h1) * TransformFromMatrix(T_m) * TransformFromMatrix(T_c1);
+  EXPECT_LT((Tp.translation() - T_p1.block<3, 1>(0, 3)).norm(), 0.05);
 }
 
 // Eye-to-hand: camera fixed in the base, pattern on the hand. The dataset's
@@ -259,12 +267,12 @@ TEST(HeadEyeDiagnostics, ReportsAxesAnglesAndConditioning) {
   EXPECT_EQ(DiagnoseHeadEyeData(data.samples, all).num_motions, 55);
 }
 
-// Degenerate-but-solvable: axes only 5° apart give a result plus a warning.
+// Degenerate-but-solvable: axes only a few degrees apart give a result plus a warning.
 TEST(HeadEyeDiagnostics, WarnsOnNearlyParallelAxes) {
   const auto base = MakeSyntheticHeadEye({});
   std::vector<HeadEyeSample> s;
   for (int i = 0; i < 6; ++i) {
-    const Eigen::Vector3d axis = (Eigen::Vector3d(0, 0, 1) + 0.04 * (i % 2) * Eigen::Vector3d(1, 0, 0)).normalized();
+    const Eigen::Vector3d axis = (Eigen::Vector3d(0, 0, 1) + 0.01 * (i % 2) * Eigen::Vector3d(1, 0, 0)).normalized();
     HeadEyeSample smp;
     smp.T_base_head = MakeTransform(RotationFromAxisAngle(RadFromDeg(25.0 * i) * axis), Eigen::Vector3d(i * 10, 0, 0));
     smp.T_cam_pattern = base.T_head_cam.inverse() * smp.T_base_head.inverse() * base.T_base_pattern;
@@ -272,6 +280,7 @@ TEST(HeadEyeDiagnostics, WarnsOnNearlyParallelAxes) {
   }
   const HeadEyeDiagnostics d = DiagnoseHeadEyeData(s, {});
   EXPECT_LT(d.max_axis_angle_deg, 10);
+  EXPECT_GT(d.max_axis_angle_deg, 1);  // above the error threshold
   ASSERT_FALSE(d.warnings.empty());
   EXPECT_NE(d.warnings[0].find("axes span only"), std::string::npos);
   EXPECT_NO_THROW(CheckHeadEyeSolvable(s, {}));

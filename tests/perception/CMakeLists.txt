@@ -1,3 +1,5 @@
 # Perception tests (issue 6). Synthetic images come from perception_fixtures.h
 # (test fixtures: ray-cast marks + OpenCV clutter), until the simulator renders.
 vgrasp_add_test(perception_rectangle_pose SOURCES test_rectangle_pose.cpp LINK ${OpenCV_LIBS})
+vgrasp_add_test(perception_plugin SOURCES test_detectors.cpp test_estimators.cpp LINK ${OpenCV_LIBS})
+add_dependencies(perception_plugin perception)

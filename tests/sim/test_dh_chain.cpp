@@ -58,7 +58,7 @@ TEST(DhChain, LinkTransformIsTheDhProduct) {
 //           s2     c2     0   a2s2 + d1]   (eq. 2 in this frame assignment).
 TEST(DhChain, NeckMatchesEq2DerivedFromDh) {
   const double d1 = 120, a2 = 85;
-  const DhChain neck({{.d = d1, .alpha = M_PI / 2}, {.a = a2}});
+  const DhChain neck({{.alpha = M_PI / 2, .d = d1}, {.a = a2}});
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
   for (int k = 0; k < 50; ++k) {
@@ -87,7 +87,7 @@ TEST(DhChain, ChapterPrintedEq2IsTheSameChainWithOffsets) {
   R_flange_head << 0, -1, 0,
                    0, 0, -1,
                    1, 0, 0;
-  const DhChain neck({{.d = d1, .alpha = M_PI / 2, .offset = M_PI / 2}, {.a = a2, .offset = M_PI / 2}},
+  const DhChain neck({{.alpha = M_PI / 2, .d = d1, .offset = M_PI / 2}, {.a = a2, .offset = M_PI / 2}},
                      Transform::Identity(), MakeTransform(R_flange_head, Eigen::Vector3d::Zero()));
   for (double t1 : {-0.9, 0.0, 0.4, 1.3}) {
     for (double t2 : {-0.7, 0.0, 0.25, 1.1}) {
@@ -172,19 +172,20 @@ TEST(DhChain, IkReportsUnreachablePoses) {
   EXPECT_NE(r.message.find("unreachable"), std::string::npos);
   EXPECT_TRUE(arm.WithinLimits(r.q));
 
-  // In reach for the bare geometry but only with joints beyond their limits:
-  // the elbow (joint 3) would have to bend past q_max = 0.2 rad.
+  // In reach for the bare geometry but only with a joint beyond its limits: with
+  // every joint limited to ±0.3 rad, a pose that needs the wrist pitch at 1.2 rad
+  // (every other IK branch needs flips of ±π) cannot be reached.
   Eigen::VectorXd q_bad(6);
-  q_bad << 0.3, 0.2, 1.2, 0.1, 0.4, 0.2;
-  DhChain unlimited = arm;
-  std::vector<DhLink> open = arm.links();
-  for (auto& l : open) { l.q_min = -M_PI; l.q_max = M_PI; }
-  unlimited = DhChain(open, Transform::Identity(), arm.T_flange_tool());
-  const Transform T_bad = unlimited.Forward(q_bad);
-  ASSERT_TRUE(unlimited.SolveIk(T_bad, q0).reachable);
-  r = arm.SolveIk(T_bad, q0);
+  q_bad << 0.1, 0.2, -0.2, 0.1, 1.2, 0.1;
+  std::vector<DhLink> tight = arm.links();
+  for (auto& l : tight) { l.q_min = -0.3; l.q_max = 0.3; }
+  const DhChain limited(tight, Transform::Identity(), arm.T_flange_tool());
+  const Transform T_bad = arm.Forward(q_bad);
+  ASSERT_TRUE(arm.SolveIk(T_bad, q0).reachable);
+  r = limited.SolveIk(T_bad, Eigen::VectorXd::Zero(6));
   EXPECT_FALSE(r.reachable) << r.message;
-  EXPECT_TRUE(arm.WithinLimits(r.q));
+  EXPECT_TRUE(limited.WithinLimits(r.q));
+  EXPECT_GT(r.rotation_error_rad + r.position_error_mm, 0.1);
 }
 
 TEST(DhChain, ResolveTwistFollowsTheTwist) {

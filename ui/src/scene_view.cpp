@@ -5,6 +5,10 @@
 #include <vtkActor.h>
 #include <vtkAxesActor.h>
 #include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyLine.h>
 #include <vtkCaptionActor2D.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkMatrix4x4.h>
@@ -27,6 +31,7 @@ struct SceneView::Impl {
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   vtkNew<vtkRenderer> renderer;
   std::map<std::string, vtkSmartPointer<vtkAxesActor>> frames;
+  std::map<std::string, vtkSmartPointer<vtkActor>> lines;
 };
 
 SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
@@ -64,9 +69,9 @@ void SceneView::SetFrame(const std::string& frame, const Transform& T_world_fram
   auto& axes = impl_->frames[frame];
   if (!axes) {
     axes = vtkSmartPointer<vtkAxesActor>::New();
-    axes->SetXAxisLabelText((frame + " x").c_str());
-    axes->SetYAxisLabelText("y");
-    axes->SetZAxisLabelText("z");
+    axes->SetXAxisLabelText(frame.c_str());
+    axes->SetYAxisLabelText("");
+    axes->SetZAxisLabelText("");
     for (vtkCaptionActor2D* cap : {axes->GetXAxisCaptionActor2D(), axes->GetYAxisCaptionActor2D(),
                                    axes->GetZAxisCaptionActor2D()}) {
       cap->GetTextActor()->SetTextScaleModeToNone();
@@ -83,6 +88,39 @@ void SceneView::SetFrame(const std::string& frame, const Transform& T_world_fram
   t->SetMatrix(m);
   axes->SetUserTransform(t);
 }
+
+void SceneView::SetLines(const std::string& name, const Lines& lines) {
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> cells;
+  for (const auto& poly : lines.polylines) {
+    if (poly.size() < 2) continue;
+    cells->InsertNextCell(static_cast<vtkIdType>(poly.size()));
+    for (const auto& p : poly) cells->InsertCellPoint(points->InsertNextPoint(p.x(), p.y(), p.z()));
+  }
+  vtkNew<vtkPolyData> data;
+  data->SetPoints(points);
+  data->SetLines(cells);
+  auto& actor = impl_->lines[name];
+  if (!actor) {
+    actor = vtkSmartPointer<vtkActor>::New();
+    vtkNew<vtkPolyDataMapper> mapper;
+    actor->SetMapper(mapper);
+    actor->GetProperty()->LightingOff();
+    impl_->renderer->AddActor(actor);
+  }
+  vtkPolyDataMapper::SafeDownCast(actor->GetMapper())->SetInputData(data);
+  actor->GetProperty()->SetColor(lines.rgb.x(), lines.rgb.y(), lines.rgb.z());
+  actor->GetProperty()->SetLineWidth(static_cast<float>(lines.width_px));
+}
+
+void SceneView::RemoveFrame(const std::string& frame) {
+  auto it = impl_->frames.find(frame);
+  if (it == impl_->frames.end()) return;
+  impl_->renderer->RemoveActor(it->second);
+  impl_->frames.erase(it);
+}
+
+bool SceneView::HasFrame(const std::string& frame) const { return impl_->frames.count(frame) > 0; }
 
 void SceneView::ResetCamera() {
   vtkCamera* cam = impl_->renderer->GetActiveCamera();

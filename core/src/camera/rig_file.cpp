@@ -48,7 +48,8 @@ StereoRig StereoRigFromValue(const Value& doc) {
   int width = 0, height = 0;
   ReadImageSize(doc.At("image_size"), &width, &height);
   // Collect the problems of both cameras and the transform before throwing, so
-  // a user sees every mistake in one run.
+  // a user sees every mistake in one run. A rig file is configuration: its
+  // problems exit with kConfig (plugin failures keep kPlugin).
   ProblemList problems;
   std::unique_ptr<CameraModel> cams[2];
   const char* sides[2] = {"left", "right"};

@@ -39,6 +39,7 @@ Engine::Setup Engine::Setup::FromScenario(const Value& scenario, uint64_t seed) 
   Setup s;
   s.seed = seed;
   const Value& task = scenario.At("task");
+  s.task = task;
   s.stages = ParseStageSpecs(task.At("stages"));
   if (const Value* safety = task.Find("safety")) s.limits = SafetyLimits::FromValue(*safety);
   s.control_period_s = task.GetDouble("control_period_s", s.control_period_s);
@@ -90,6 +91,7 @@ Engine::Engine(Setup setup)
     controllers_.push_back(std::move(c));
   }
   context_.SetArms(arms_);
+  context_.SetTask(setup.task);
   backend_->Reset(seed_);
   last_command_ = Command::Zero(model_.arms[0].dof());
 }

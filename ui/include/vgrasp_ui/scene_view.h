@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "vgrasp/math/rigid_transform.h"
 
@@ -18,6 +19,16 @@ class SceneView : public QWidget {
   ~SceneView() override;
   // Adds or moves the axes of `frame`; `length_mm` is the axis length.
   void SetFrame(const std::string& frame, const Transform& T_world_frame, double length_mm = 150);
+  // Adds or replaces a named set of line segments / polylines (world frame, mm):
+  // robot links, the valve outline, camera frusta, the hand trail.
+  struct Lines {
+    std::vector<std::vector<Eigen::Vector3d>> polylines;
+    Eigen::Vector3d rgb = Eigen::Vector3d(1, 1, 1);
+    double width_px = 2;
+  };
+  void SetLines(const std::string& name, const Lines& lines);
+  void RemoveFrame(const std::string& frame);
+  bool HasFrame(const std::string& frame) const;
   void ResetCamera();
   void Render();
   int frame_count() const;

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +28,8 @@ struct CameraCalibrationProblem {
   int width = 0, height = 0;
   std::vector<PatternView> left;
   std::vector<PatternView> right;           // empty: monocular; else paired with left
+  // Optional: called with short progress messages while the calibrator works.
+  std::function<void(const std::string&)> progress;
 };
 
 struct CameraCalibrationResult {
@@ -37,6 +40,9 @@ struct CameraCalibrationResult {
   double rms_px = 0;                        // over all views and cameras
   std::vector<double> per_view_rms_px;      // left views then right views
   std::vector<int> outlier_views;
+  // Pose of the pattern in the LEFT camera for each (left) view, after the fit.
+  std::vector<Transform> T_cam_pattern;
+  int iterations = 0;                       // solver iterations, all stages
 };
 
 class CameraCalibrator : public Component {

@@ -54,6 +54,7 @@ class Engine {
     std::unique_ptr<RobotBackend> backend;
     RobotModel model;
     std::vector<StageSpec> stages;
+    Value task = Value::Map();         // the scenario's task map (StageContext::task())
     SafetyLimits limits;
     double control_period_s = 0.01;
     double max_time_s = 600;   // whole-task watchdog (simulated s)

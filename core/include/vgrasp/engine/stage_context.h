@@ -54,6 +54,9 @@ class StageContext {
   const RobotModel& model() const { return *model_; }
   const FrameTree& frames() const { return frames_; }
   const Value& params() const { return params_; }
+  // The scenario's whole `task:` map (e.g. `task.target`, the believed model of
+  // the valve that several stages share).
+  const Value& task() const { return task_; }
   double dt_s() const { return dt_s_; }
   double time_s() const { return time_s_; }
   double time_in_stage_s() const { return time_s_ - stage_start_s_; }
@@ -80,6 +83,7 @@ class StageContext {
   void BeginCycle(const FrameTree& frames, double time_s, double dt_s);
   void EnterStage(const std::string& name, const Value& params, double time_s);
   void SetArms(std::vector<int> arms) { arms_ = std::move(arms); }
+  void SetTask(Value task) { task_ = std::move(task); }
   void ResetRun();
   FrameTree& mutable_frames() { return frames_; }
 
@@ -89,6 +93,7 @@ class StageContext {
   ComponentMaker maker_;
   FrameTree frames_;
   Value params_ = Value::Map();
+  Value task_ = Value::Map();
   double dt_s_ = 0.01, time_s_ = 0, stage_start_s_ = 0;
   std::string stage_name_;
   std::vector<int> arms_ = {0, 1};

@@ -19,14 +19,21 @@ struct Blob {
   Eigen::Vector4i bbox = Eigen::Vector4i::Zero();  // x, y, w, h
 };
 
-// A quadrilateral's four vertices in a consistent order: counter-clockwise
-// as seen in the image starting from the vertex nearest the top-left
-// (see docs/algorithms.md for how this maps to the rectangle frame).
+// A quadrilateral's four vertices in a consistent order: positive signed area
+// in (u, v) pixel coordinates (v down, so on screen: top-left, top-right,
+// bottom-right, bottom-left for an upright mark), starting from the vertex with
+// the smallest u + v (nearest the top-left). That is the orientation of the
+// canonical rectangle-corner order of vgrasp/perception/rectangle_pose.h; the
+// pose estimators decide which side is the width and resolve the symmetry (see
+// docs/algorithms.md, "Perception").
 struct Quad {
   std::array<Eigen::Vector2d, 4> corners;        // real pixels
   std::array<Eigen::Vector2d, 4> ideal_corners;  // undistorted pixels
   double edge_rms_px = 0;                        // side-fit residual
   bool occluded_corner = false;                  // one corner inferred from sides
+  int occluded_index = -1;                       // which one (0..3), or -1
+  double area_px = 0;                            // quad area (real pixels)
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  // of the colour blob (px)
 };
 
 struct Features {

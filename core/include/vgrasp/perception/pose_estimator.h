@@ -25,6 +25,11 @@ struct RectangleObservation {
   const CameraModel* right = nullptr;     // null for monocular estimators
   std::optional<Quad> right_quad;
   Transform T_right_left = Transform::Identity();
+  // Optional: a pose the answer should be near (e.g. the last tracked one). Used
+  // only to choose among the rectangle's symmetric equivalents (180° about z;
+  // 90° steps for squares); without it the equivalent nearest the camera axes
+  // is reported (docs/algorithms.md, "Perception").
+  std::optional<Transform> prior_T_cam_rect;
 };
 
 struct PoseEstimate {
@@ -35,6 +40,10 @@ struct PoseEstimate {
   std::vector<double> residuals_px;
   std::optional<Transform> alternative;    // second planar solution, if any
   std::vector<std::string> flags;          // "near_fronto_parallel", "ambiguous", ...
+  // The corners actually used, reordered to the canonical order of the reported
+  // T_cam_rect (corner i ↔ RectangleCorners()[i]); right empty when monocular.
+  std::optional<std::array<Eigen::Vector2d, 4>> left_corners, right_corners;
+  double rms_px = 0;                       // RMS of residuals_px
 };
 
 class PoseEstimator : public Component {

@@ -3,7 +3,7 @@
 // Link i: T_{i-1}_i = Rot(z, θi + offset) · Trans(z, d) · Trans(x, a) · Rot(x, α).
 // Units mm, rad. The simulator uses the TRUE tables; the engine the BELIEVED ones.
 //
-//   DhChain neck({{.d = d1, .alpha = M_PI/2}, {.a = a2}});
+//   DhChain neck({{.alpha = M_PI / 2, .d = d1}, {.a = a2}});
 //   Transform T_neck_head = neck.Forward(q);
 #pragma once
 

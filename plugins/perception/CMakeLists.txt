@@ -1,0 +1,9 @@
+# The perception plugin (issue 6): feature detectors color_marks and
+# rect_vertices (OpenCV imgproc), pose estimators shape_constraint,
+# shape_constraint_stereo (Ceres), stereo_triangulation and ippe (OpenCV calib3d).
+# OpenCV and Ceres headers are confined to the files that need them.
+vgrasp_add_plugin(perception
+  SOURCES perception_plugin.cpp color_segmentation.cpp color_marks.cpp rect_vertices.cpp
+          pose_estimators.cpp stereo_refine.cpp ippe_estimator.cpp
+  LINK opencv_core opencv_imgproc opencv_calib3d Ceres::ceres)
+target_compile_options(perception PRIVATE -Wall -Wextra -Wno-missing-field-initializers)

@@ -1,0 +1,142 @@
+#include "color_segmentation.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+namespace vgrasp::perception {
+
+double ColorSpec::HueCentreDeg() const {
+  double hi = hue_hi_deg;
+  if (hue_lo_deg > hi) hi += 360;
+  double c = 0.5 * (hue_lo_deg + hi);
+  return std::fmod(c, 360.0);
+}
+
+void ColorSpec::AddParams(ParamSchema& s, const std::string& default_color) {
+  s.String("color", default_color,
+           "mark colour preset: red (hue 340-20°), green (80-160°), blue (190-250°), or custom "
+           "(then hue_deg is used)",
+           {"red", "green", "blue", "custom"})
+      .NumberList("hue_deg", {}, "hue range [lo, hi] in degrees 0-360 (wraps through 0 when lo > hi); "
+                                 "overrides the preset's range when given")
+      .Integer("sat_min", 90, "minimum HSV saturation (0-255)")
+      .Integer("val_min", 50, "minimum HSV value (0-255)");
+}
+
+ColorSpec ColorSpec::From(const Value& p) {
+  ColorSpec c;
+  c.name = p.GetString("color", "red");
+  if (c.name == "red") c.hue_lo_deg = 340, c.hue_hi_deg = 20;
+  if (c.name == "green") c.hue_lo_deg = 80, c.hue_hi_deg = 160;
+  if (c.name == "blue") c.hue_lo_deg = 190, c.hue_hi_deg = 250;
+  if (const Value* h = p.Find("hue_deg"); h && h->size() > 0) {
+    const auto v = h->AsDoubleList();
+    if (v.size() != 2 || v[0] < 0 || v[0] > 360 || v[1] < 0 || v[1] > 360)
+      h->Fail("hue_deg must be [lo, hi] with both in 0-360");
+    c.hue_lo_deg = v[0];
+    c.hue_hi_deg = v[1];
+  } else if (c.name == "custom") {
+    p.Fail("color: custom needs hue_deg: [lo, hi]");
+  }
+  c.sat_min = static_cast<int>(p.GetInt("sat_min", 90));
+  c.val_min = static_cast<int>(p.GetInt("val_min", 50));
+  if (c.sat_min < 0 || c.sat_min > 255) p.At("sat_min").Fail("sat_min must be 0-255");
+  if (c.val_min < 0 || c.val_min > 255) p.At("val_min").Fail("val_min must be 0-255");
+  return c;
+}
+
+cv::Mat ColorMask(const cv::Mat& bgr, const ColorSpec& c) {
+  cv::Mat hsv, mask;
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);  // H in [0, 180)
+  const int lo = static_cast<int>(std::lround(c.hue_lo_deg / 2));
+  const int hi = static_cast<int>(std::lround(c.hue_hi_deg / 2));
+  if (lo <= hi) {
+    cv::inRange(hsv, cv::Scalar(lo, c.sat_min, c.val_min), cv::Scalar(hi, 255, 255), mask);
+  } else {
+    cv::Mat a, b;
+    cv::inRange(hsv, cv::Scalar(lo, c.sat_min, c.val_min), cv::Scalar(180, 255, 255), a);
+    cv::inRange(hsv, cv::Scalar(0, c.sat_min, c.val_min), cv::Scalar(hi, 255, 255), b);
+    cv::bitwise_or(a, b, mask);
+  }
+  return mask;
+}
+
+cv::Mat ColorScore(const cv::Mat& bgr, const ColorSpec& c) {
+  const double h = c.HueCentreDeg() * M_PI / 180;
+  // (B, G, R) weights of the chroma direction of hue h.
+  const cv::Matx13f w(static_cast<float>(std::cos(h - 4 * M_PI / 3)),
+                      static_cast<float>(std::cos(h - 2 * M_PI / 3)), static_cast<float>(std::cos(h)));
+  cv::Mat f, out;
+  bgr.convertTo(f, CV_32FC3);  // transform on 8-bit would saturate negatives
+  cv::transform(f, out, w);
+  return out;
+}
+
+std::vector<cv::Rect> CoarseRegions(const cv::Mat& bgr, const ColorSpec& c, int step,
+                                    double min_area_px, int pad_px) {
+  cv::Mat small;
+  if (step > 1) {
+    cv::resize(bgr, small, cv::Size(bgr.cols / step, bgr.rows / step), 0, 0, cv::INTER_NEAREST);
+  } else {
+    small = bgr;
+  }
+  cv::Mat mask = ColorMask(small, c);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  std::vector<cv::Rect> rects;
+  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  for (int i = 1; i < n; ++i) {
+    if (stats.at<int>(i, cv::CC_STAT_AREA) * double(step * step) < min_area_px / 4) continue;
+    cv::Rect r(stats.at<int>(i, cv::CC_STAT_LEFT) * step - pad_px,
+               stats.at<int>(i, cv::CC_STAT_TOP) * step - pad_px,
+               stats.at<int>(i, cv::CC_STAT_WIDTH) * step + 2 * pad_px + step,
+               stats.at<int>(i, cv::CC_STAT_HEIGHT) * step + 2 * pad_px + step);
+    rects.push_back(r & image);
+  }
+  // Merge overlapping regions so a blob is processed once.
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (size_t i = 0; i < rects.size() && !merged; ++i) {
+      for (size_t j = i + 1; j < rects.size(); ++j) {
+        if ((rects[i] & rects[j]).area() > 0) {
+          rects[i] |= rects[j];
+          rects.erase(rects.begin() + j);
+          merged = true;
+          break;
+        }
+      }
+    }
+  }
+  return rects;
+}
+
+std::vector<ColorBlob> FineComponents(const cv::Mat& bgr, const cv::Rect& roi, const ColorSpec& c,
+                                      int morph_px, double min_area_px) {
+  cv::Mat mask = ColorMask(bgr(roi), c);
+  if (morph_px > 0) {
+    const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * morph_px + 1, 2 * morph_px + 1));
+    cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k);
+  }
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  std::vector<ColorBlob> out;
+  for (int i = 1; i < n; ++i) {
+    if (stats.at<int>(i, cv::CC_STAT_AREA) < min_area_px) continue;
+    const cv::Rect b(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                     stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    ColorBlob comp;
+    comp.mask = (labels(b) == i);
+    const cv::Moments m = cv::moments(comp.mask, true);
+    comp.area_px = m.m00;
+    comp.bbox = cv::Rect(b.x + roi.x, b.y + roi.y, b.width, b.height);
+    comp.centroid = cv::Point2d(m.m10 / m.m00 + comp.bbox.x, m.m01 / m.m00 + comp.bbox.y);
+    comp.angle_rad = 0.5 * std::atan2(2 * m.mu11, m.mu20 - m.mu02);  // eq. 45's θ
+    if (comp.angle_rad <= -M_PI / 2) comp.angle_rad += M_PI;
+    out.push_back(std::move(comp));
+  }
+  return out;
+}
+
+}  // namespace vgrasp::perception

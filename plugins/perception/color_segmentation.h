@@ -1,0 +1,49 @@
+// Internal to the perception plugin: colour thresholds from parameters and a
+// coarse-to-fine segmentation (a subsampled pass finds candidate regions; only
+// those are converted to HSV at full resolution — that is what keeps a
+// 768x576 frame well under a millisecond).
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <string>
+#include <vector>
+
+#include "vgrasp/io/value.h"
+#include "vgrasp/plugin/param_schema.h"
+
+namespace vgrasp::perception {
+
+struct ColorSpec {
+  double hue_lo_deg = 340, hue_hi_deg = 20;  // wraps through 0 when lo > hi
+  int sat_min = 90, val_min = 50;
+  std::string name = "red";
+  // RGB direction of the hue, for a smooth "how much of this colour" image.
+  double HueCentreDeg() const;
+
+  static void AddParams(ParamSchema& s, const std::string& default_color);
+  static ColorSpec From(const Value& params);  // throws Error(kConfig) naming the key
+};
+
+// 0/255 mask of pixels of the colour.
+cv::Mat ColorMask(const cv::Mat& bgr, const ColorSpec& c);
+// Float image: projection of (R, G, B) on the hue's chroma direction (high inside).
+cv::Mat ColorScore(const cv::Mat& bgr, const ColorSpec& c);
+// Candidate regions (full-resolution rectangles, padded, merged) from a pass over
+// every `step`-th pixel. Regions smaller than min_area_px/4 are dropped.
+std::vector<cv::Rect> CoarseRegions(const cv::Mat& bgr, const ColorSpec& c, int step,
+                                    double min_area_px, int pad_px);
+
+struct ColorBlob {
+  cv::Rect bbox;            // full-image coordinates
+  cv::Mat mask;             // CV_8U 0/255, bbox-sized, this component only
+  double area_px = 0;
+  cv::Point2d centroid;     // full-image px
+  double angle_rad = 0;     // principal axis, (−π/2, π/2], from +u towards +v
+};
+// Connected components of the colour inside `roi` (after an opening with a
+// (2·morph_px+1)² kernel), area ≥ min_area_px.
+std::vector<ColorBlob> FineComponents(const cv::Mat& bgr, const cv::Rect& roi, const ColorSpec& c,
+                                      int morph_px, double min_area_px);
+
+}  // namespace vgrasp::perception

@@ -1,0 +1,476 @@
+// feature_detector `rect_vertices`: the vertices of a coloured rectangle mark,
+// the chapter's path (§4, "Features") made sub-pixel and robust:
+//  1. colour segmentation (coarse subsampled pass → candidate regions → full
+//     resolution HSV mask, opening, connected components);
+//  2. the blob's boundary points are distortion-corrected (ideal pixels) — we
+//     correct the points, not the whole image, which is equivalent for lines and
+//     ~100x cheaper;
+//  3. a Hough transform over those points gives up to six candidate lines
+//     (sequential peak picking, removing each line's votes);
+//  4. the four lines whose quadrilateral best explains the boundary and contains
+//     the blob are the sides (an occluder cutting one corner adds a line that
+//     fails the containment test);
+//  5. sub-pixel: along each side, the edge is located on the colour-score
+//     profile across it (strongest gradient, parabolic peak) in the REAL image,
+//     mapped to the ideal domain, and the side is re-fitted there by robust total
+//     least squares (so occluded stretches and corners drop out);
+//  6. corners = intersections of consecutive sides, mapped back to real pixels.
+// Rejected: blobs not explained by four lines, too thin, touching the image
+// border, or with more than one corner hidden. Order: see features.h.
+#include <opencv2/imgproc.hpp>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "color_segmentation.h"
+#include "components.h"
+#include "vgrasp/perception/rectangle_pose.h"
+
+namespace vgrasp::perception {
+namespace {
+
+struct Line {
+  Eigen::Vector2d n = Eigen::Vector2d::UnitX();  // unit normal
+  double d = 0;                                  // n·x = d
+  double Dist(const Eigen::Vector2d& x) const { return n.dot(x) - d; }
+};
+
+bool Intersect(const Line& a, const Line& b, Eigen::Vector2d* x) {
+  Eigen::Matrix2d A;
+  A << a.n.transpose(), b.n.transpose();
+  const double det = A.determinant();
+  if (std::abs(det) < 1e-9) return false;
+  *x = A.inverse() * Eigen::Vector2d(a.d, b.d);
+  return true;
+}
+
+// Total least squares line through points (≥ 2).
+Line FitLine(const std::vector<Eigen::Vector2d>& pts) {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const auto& p : pts) c += p;
+  c /= static_cast<double>(pts.size());
+  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  for (const auto& p : pts) C += (p - c) * (p - c).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(C);
+  Line l;
+  l.n = eig.eigenvectors().col(0);  // smallest eigenvalue: the normal
+  l.d = l.n.dot(c);
+  return l;
+}
+
+class Hough {
+ public:
+  Hough(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& centre)
+      : pts_(pts), c_(centre), used_(pts.size(), false) {
+    double r = 0;
+    for (const auto& p : pts) r = std::max(r, (p - c_).norm());
+    R_ = static_cast<int>(std::ceil(r)) + 2;
+    nrho_ = 2 * R_ + 1;
+    acc_.assign(static_cast<size_t>(kTheta) * nrho_, 0);
+    for (int t = 0; t < kTheta; ++t) {
+      cos_[t] = std::cos(t * M_PI / kTheta);
+      sin_[t] = std::sin(t * M_PI / kTheta);
+    }
+    for (size_t i = 0; i < pts_.size(); ++i) Vote(i, +1);
+  }
+
+  // Next strongest line (votes ≥ min_votes), its support removed afterwards.
+  bool Next(int min_votes, Line* line, int* support) {
+    const auto it = std::max_element(acc_.begin(), acc_.end());
+    if (*it < min_votes) return false;
+    const int idx = static_cast<int>(it - acc_.begin());
+    const int t = idx / nrho_, rb = idx % nrho_;
+    Line l;
+    l.n = {cos_[t], sin_[t]};
+    l.d = (rb - R_) + l.n.dot(c_);
+    // Refine on the inliers, then take those within 1.5 px as the support.
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<Eigen::Vector2d> in;
+      for (size_t i = 0; i < pts_.size(); ++i)
+        if (!used_[i] && std::abs(l.Dist(pts_[i])) < (pass == 0 ? 2.0 : 1.5)) in.push_back(pts_[i]);
+      if (in.size() < 2) break;
+      l = FitLine(in);
+    }
+    int count = 0;
+    for (size_t i = 0; i < pts_.size(); ++i) {
+      if (!used_[i] && std::abs(l.Dist(pts_[i])) < 1.5) {
+        used_[i] = true;
+        Vote(i, -1);
+        ++count;
+      }
+    }
+    if (count == 0) {  // avoid an endless peak: clear the bin
+      acc_[idx] = 0;
+    }
+    *line = l;
+    *support = count;
+    return true;
+  }
+
+ private:
+  static constexpr int kTheta = 180;
+  void Vote(size_t i, int w) {
+    const Eigen::Vector2d q = pts_[i] - c_;
+    for (int t = 0; t < kTheta; ++t) {
+      const int rb = static_cast<int>(std::lround(q.x() * cos_[t] + q.y() * sin_[t])) + R_;
+      acc_[static_cast<size_t>(t) * nrho_ + rb] += w;
+    }
+  }
+  const std::vector<Eigen::Vector2d>& pts_;
+  Eigen::Vector2d c_;
+  std::vector<bool> used_;
+  int R_ = 0, nrho_ = 0;
+  std::vector<int> acc_;
+  double cos_[kTheta], sin_[kTheta];
+};
+
+float Bilinear(const cv::Mat& img, double x, double y, bool* ok) {
+  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) {
+    *ok = false;
+    return 0;
+  }
+  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
+  const float* r0 = img.ptr<float>(y0);
+  const float* r1 = img.ptr<float>(y0 + 1);
+  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
+}
+
+struct Params {
+  ColorSpec color;
+  double min_area_px = 150;
+  int morph_px = 1;
+  int step = 4;
+  int max_quads = 4;
+  double min_boundary_fraction = 0.6;
+  double max_edge_rms_px = 0.8;
+  double occlusion_px = 4;
+  double min_side_px = 8;
+};
+
+class RectVertices : public FeatureDetector {
+ public:
+  explicit RectVertices(const Value& p) {
+    p_.color = ColorSpec::From(p);
+    p_.min_area_px = p.GetDouble("min_area_px", p_.min_area_px);
+    p_.morph_px = static_cast<int>(p.GetInt("morph_px", p_.morph_px));
+    p_.step = std::max<int>(1, static_cast<int>(p.GetInt("coarse_step", p_.step)));
+    p_.max_quads = static_cast<int>(p.GetInt("max_quads", p_.max_quads));
+    p_.min_boundary_fraction = p.GetDouble("min_boundary_fraction", p_.min_boundary_fraction);
+    p_.max_edge_rms_px = p.GetDouble("max_edge_rms_px", p_.max_edge_rms_px);
+    p_.occlusion_px = p.GetDouble("occlusion_px", p_.occlusion_px);
+    p_.min_side_px = p.GetDouble("min_side_px", p_.min_side_px);
+  }
+
+  Features Detect(const Image& image, const CameraModel* camera) const override {
+    Features f;
+    if (image.empty() || image.channels != 3) {
+      f.message = "rect_vertices needs a 3-channel (BGR) image";
+      return f;
+    }
+    const cv::Mat bgr(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.data()));
+    std::vector<std::string> reasons;
+    int candidates = 0;
+    for (const cv::Rect& roi : CoarseRegions(bgr, p_.color, p_.step, p_.min_area_px, 2 * p_.step + 6)) {
+      for (const ColorBlob& c : FineComponents(bgr, roi, p_.color, p_.morph_px, p_.min_area_px)) {
+        ++candidates;
+        Blob b;
+        b.centroid = {c.centroid.x, c.centroid.y};
+        b.area_px = c.area_px;
+        b.angle_rad = c.angle_rad;
+        b.bbox = {c.bbox.x, c.bbox.y, c.bbox.width, c.bbox.height};
+        f.blobs.push_back(b);
+        std::string why;
+        Quad q;
+        if (FitQuad(bgr, c, camera, &q, &why)) {
+          bool dup = false;
+          for (const Quad& o : f.quads) dup = dup || (o.centroid - q.centroid).norm() < 3;
+          if (!dup) f.quads.push_back(q);
+        } else {
+          std::ostringstream os;
+          os << "blob at (" << int(c.centroid.x) << ", " << int(c.centroid.y) << "), "
+             << int(c.area_px) << " px: " << why;
+          reasons.push_back(os.str());
+        }
+      }
+    }
+    std::sort(f.blobs.begin(), f.blobs.end(), [](const Blob& a, const Blob& b) { return a.area_px > b.area_px; });
+    std::sort(f.quads.begin(), f.quads.end(), [](const Quad& a, const Quad& b) { return a.area_px > b.area_px; });
+    if (static_cast<int>(f.quads.size()) > p_.max_quads) f.quads.resize(p_.max_quads);
+    if (f.quads.empty()) {
+      if (candidates == 0) {
+        f.message = "no " + p_.color.name + " region of at least " + std::to_string(int(p_.min_area_px)) + " px";
+      } else {
+        f.message = "no " + p_.color.name + " quadrilateral: ";
+        for (size_t i = 0; i < reasons.size(); ++i) f.message += (i ? "; " : "") + reasons[i];
+      }
+    }
+    return f;
+  }
+
+ private:
+  Eigen::Vector2d ToIdeal(const CameraModel* cam, const Eigen::Vector2d& p) const {
+    return cam ? cam->UndistortPixel(p) : p;
+  }
+  Eigen::Vector2d ToReal(const CameraModel* cam, const Eigen::Vector2d& p) const {
+    return cam ? cam->DistortPixel(p) : p;
+  }
+
+  bool FitQuad(const cv::Mat& bgr, const ColorBlob& c, const CameraModel* cam, Quad* quad,
+               std::string* why) const {
+    if (c.bbox.x <= 0 || c.bbox.y <= 0 || c.bbox.x + c.bbox.width >= bgr.cols ||
+        c.bbox.y + c.bbox.height >= bgr.rows) {
+      *why = "touches the image border (mark partly out of view)";
+      return false;
+    }
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(c.mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    if (contours.empty()) {
+      *why = "no boundary";
+      return false;
+    }
+    const auto& contour = *std::max_element(contours.begin(), contours.end(),
+                                            [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    std::vector<Eigen::Vector2d> real, ideal;
+    real.reserve(contour.size());
+    ideal.reserve(contour.size());
+    for (const cv::Point& p : contour) {
+      const Eigen::Vector2d r(p.x + c.bbox.x, p.y + c.bbox.y);
+      real.push_back(r);
+      ideal.push_back(ToIdeal(cam, r));
+    }
+    const Eigen::Vector2d centre = ToIdeal(cam, {c.centroid.x, c.centroid.y});
+
+    // 3. Hough candidates.
+    Hough hough(ideal, centre);
+    std::vector<Line> lines;
+    const int min_votes = std::max(6, static_cast<int>(0.04 * ideal.size()));
+    for (int k = 0; k < 6; ++k) {
+      Line l;
+      int support = 0;
+      if (!hough.Next(min_votes, &l, &support)) break;
+      if (support < min_votes) continue;
+      if (l.Dist(centre) > 0) l.n = -l.n, l.d = -l.d;  // normal points outward
+      lines.push_back(l);
+    }
+    if (lines.size() < 4) {
+      *why = "not a quadrilateral (" + std::to_string(lines.size()) + " straight sides)";
+      return false;
+    }
+    // 4. Best 4-subset.
+    const int N = static_cast<int>(ideal.size());
+    double best_score = -1;
+    std::array<Line, 4> sides;
+    std::array<Eigen::Vector2d, 4> corners;
+    const int L = static_cast<int>(lines.size());
+    for (int a = 0; a < L; ++a)
+      for (int b = a + 1; b < L; ++b)
+        for (int cc = b + 1; cc < L; ++cc)
+          for (int d = cc + 1; d < L; ++d) {
+            std::array<Line, 4> s = {lines[a], lines[b], lines[cc], lines[d]};
+            std::sort(s.begin(), s.end(), [](const Line& x, const Line& y) {
+              return std::atan2(x.n.y(), x.n.x()) < std::atan2(y.n.y(), y.n.x());
+            });
+            std::array<Eigen::Vector2d, 4> q;
+            bool ok = true;
+            for (int i = 0; i < 4 && ok; ++i) {
+              const Line& l0 = s[i];
+              const Line& l1 = s[(i + 1) % 4];
+              double ang = std::atan2(l1.n.y(), l1.n.x()) - std::atan2(l0.n.y(), l0.n.x());
+              if (ang < 0) ang += 2 * M_PI;
+              ok = ang > 15 * M_PI / 180 && ang < 165 * M_PI / 180 && Intersect(l0, l1, &q[i]);
+            }
+            if (!ok) continue;
+            int inliers = 0, outside = 0;
+            for (const auto& p : ideal) {
+              double worst = -1e9, nearest = 1e9;
+              for (const Line& l : s) {
+                const double dd = l.Dist(p);
+                worst = std::max(worst, dd);
+                nearest = std::min(nearest, std::abs(dd));
+              }
+              if (worst > 2.0) ++outside;
+              else if (nearest < 1.5) ++inliers;
+            }
+            if (outside > 0.03 * N) continue;
+            if (inliers > best_score) {
+              best_score = inliers;
+              sides = s;
+              // Corner i is between side i−1 and side i: re-index so that side i
+              // runs from corner i to corner i+1.
+              for (int i = 0; i < 4; ++i) corners[(i + 1) % 4] = q[i];
+            }
+          }
+    if (best_score < 0) {
+      *why = "not a quadrilateral (no four sides enclose the blob)";
+      return false;
+    }
+    if (best_score < p_.min_boundary_fraction * N) {
+      std::ostringstream os;
+      os << "not a quadrilateral (only " << int(100 * best_score / N) << "% of its boundary on four lines)";
+      *why = os.str();
+      return false;
+    }
+
+    // 5. Sub-pixel side fits. Score image over the blob's neighbourhood.
+    const cv::Rect area = cv::Rect(c.bbox.x - 8, c.bbox.y - 8, c.bbox.width + 16, c.bbox.height + 16) &
+                          cv::Rect(0, 0, bgr.cols, bgr.rows);
+    const cv::Mat score = ColorScore(bgr(area), p_.color);
+    const Eigen::Vector2d off(area.x, area.y);
+    std::array<Line, 4> fitted;
+    double ss = 0;
+    int nres = 0;
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector2d a = corners[i], b = corners[(i + 1) % 4];
+      const Line& side = sides[i];
+      const double len = (b - a).norm();
+      if (len < p_.min_side_px) {
+        *why = "a side is shorter than min_side_px";
+        return false;
+      }
+      const int ns = std::clamp(static_cast<int>(len / 1.5), 8, 80);
+      std::vector<Eigen::Vector2d> pts;
+      std::vector<double> strength;
+      for (int k = 0; k < ns; ++k) {
+        const double t = 0.1 + 0.8 * (k + 0.5) / ns;
+        const Eigen::Vector2d q = a + t * (b - a);
+        const Eigen::Vector2d qr = ToReal(cam, q);
+        const Eigen::Vector2d nr = (ToReal(cam, q + side.n) - qr).normalized();
+        constexpr int kS = 13;  // s = −3 … +3 px, step 0.5
+        float prof[kS];
+        bool ok = true;
+        for (int j = 0; j < kS; ++j) {
+          const Eigen::Vector2d x = qr + (-3.0 + 0.5 * j) * nr - off;
+          prof[j] = Bilinear(score, x.x(), x.y(), &ok);
+        }
+        if (!ok) continue;
+        int kbest = -1;
+        float gbest = 0;
+        float g[kS];
+        for (int j = 1; j + 1 < kS; ++j) {
+          g[j] = prof[j + 1] - prof[j - 1];
+          if (g[j] < gbest) gbest = g[j], kbest = j;
+        }
+        if (kbest <= 1 || kbest >= kS - 2) continue;  // edge not inside the window
+        const double den = g[kbest - 1] - 2 * g[kbest] + g[kbest + 1];
+        double delta = std::abs(den) > 1e-9 ? 0.5 * (g[kbest - 1] - g[kbest + 1]) / den : 0;
+        delta = std::clamp(delta, -1.0, 1.0);
+        const double s_edge = -3.0 + 0.5 * (kbest + delta);
+        pts.push_back(ToIdeal(cam, qr + s_edge * nr));
+        strength.push_back(-gbest);
+      }
+      if (pts.size() < 5) {
+        *why = "too few edge points along a side";
+        return false;
+      }
+      std::vector<double> sorted = strength;
+      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+      const double med = sorted[sorted.size() / 2];
+      std::vector<Eigen::Vector2d> keep;
+      for (size_t k = 0; k < pts.size(); ++k)
+        if (strength[k] >= 0.4 * med && std::abs(side.Dist(pts[k])) < 2.5) keep.push_back(pts[k]);
+      if (keep.size() < 5) {
+        *why = "too few edge points along a side";
+        return false;
+      }
+      Line l = FitLine(keep);
+      for (int it = 0; it < 3; ++it) {
+        std::vector<double> r;
+        for (const auto& p : keep) r.push_back(std::abs(l.Dist(p)));
+        std::vector<double> rs = r;
+        std::nth_element(rs.begin(), rs.begin() + rs.size() / 2, rs.end());
+        const double thr = std::max(0.35, 3 * 1.4826 * rs[rs.size() / 2]);
+        std::vector<Eigen::Vector2d> next;
+        for (size_t k = 0; k < keep.size(); ++k)
+          if (r[k] <= thr) next.push_back(keep[k]);
+        if (next.size() < 5 || next.size() == keep.size()) break;
+        keep.swap(next);
+        l = FitLine(keep);
+      }
+      if (l.n.dot(side.n) < 0) l.n = -l.n, l.d = -l.d;
+      for (const auto& p : keep) ss += l.Dist(p) * l.Dist(p);
+      nres += static_cast<int>(keep.size());
+      fitted[i] = l;
+    }
+    quad->edge_rms_px = std::sqrt(ss / std::max(1, nres));
+    if (quad->edge_rms_px > p_.max_edge_rms_px) {
+      std::ostringstream os;
+      os << "sides are not straight (edge fit RMS " << quad->edge_rms_px << " px)";
+      *why = os.str();
+      return false;
+    }
+    // 6. Corners.
+    std::array<Eigen::Vector2d, 4> ic, rc;
+    for (int i = 0; i < 4; ++i) {
+      if (!Intersect(fitted[(i + 3) % 4], fitted[i], &ic[i])) {
+        *why = "parallel adjacent sides";
+        return false;
+      }
+      rc[i] = ToReal(cam, ic[i]);
+    }
+    if (SignedArea(rc) < 0) {
+      std::swap(ic[1], ic[3]);
+      std::swap(rc[1], rc[3]);
+    }
+    // Hidden corners: a visible corner lies on the blob boundary.
+    int hidden = 0, hidden_index = -1;
+    for (int i = 0; i < 4; ++i) {
+      double dmin = 1e9;
+      for (const auto& p : real) dmin = std::min(dmin, (p - rc[i]).squaredNorm());
+      if (std::sqrt(dmin) > p_.occlusion_px) ++hidden, hidden_index = i;
+    }
+    if (hidden > 1) {
+      *why = std::to_string(hidden) + " corners hidden (at most one may be occluded)";
+      return false;
+    }
+    const double qa = SignedArea(rc);
+    const double ratio = c.area_px / qa;
+    if (!(ratio > 0.6 && ratio < 1.15)) {
+      std::ostringstream os;
+      os << "not a quadrilateral (blob fills " << int(100 * ratio) << "% of the fitted quad)";
+      *why = os.str();
+      return false;
+    }
+    // Start at the vertex nearest the top-left.
+    int s0 = 0;
+    for (int i = 1; i < 4; ++i)
+      if (rc[i].sum() < rc[s0].sum()) s0 = i;
+    for (int i = 0; i < 4; ++i) {
+      quad->corners[i] = rc[(i + s0) % 4];
+      quad->ideal_corners[i] = ic[(i + s0) % 4];
+    }
+    quad->occluded_corner = hidden == 1;
+    quad->occluded_index = hidden == 1 ? (hidden_index - s0 + 4) % 4 : -1;
+    quad->area_px = qa;
+    quad->centroid = {c.centroid.x, c.centroid.y};
+    return true;
+  }
+
+  Params p_;
+};
+
+}  // namespace
+
+ParamSchema RectVerticesSchema() {
+  ParamSchema s;
+  ColorSpec::AddParams(s, "red");
+  s.Number("min_area_px", 150, "smallest blob considered (px)")
+      .Integer("morph_px", 1, "opening radius (px) removing speckle; 0 = none")
+      .Integer("coarse_step", 4, "subsampling of the candidate-finding pass (1 = full resolution)")
+      .Integer("max_quads", 4, "report at most this many quadrilaterals, largest first")
+      .Number("min_boundary_fraction", 0.6, "share of the blob boundary that must lie on the four sides")
+      .Number("max_edge_rms_px", 0.8, "largest RMS of the sub-pixel side fits (px)")
+      .Number("occlusion_px", 4, "a corner farther than this from the blob boundary is 'occluded' (px)")
+      .Number("min_side_px", 8, "shortest side accepted (px)");
+  return s;
+}
+
+std::unique_ptr<FeatureDetector> MakeRectVertices(const Value& params) {
+  return std::make_unique<RectVertices>(params);
+}
+
+}  // namespace vgrasp::perception

@@ -1,0 +1,156 @@
+// Stage 5, grasping (Table 4: force, no vision). Advance each hand along its
+// approach axis until the force sensor reports contact, close the gripper, then
+// turn the valve about its (believed) axis by the commanded angle with a hybrid
+// force/position law: position control along the circle's tangent, force control
+// (comply with the measured force, driving it to zero) in the other directions.
+#include <cmath>
+
+#include "stages.h"
+#include "vgrasp/math/rotation.h"
+
+namespace vgrasp::stages {
+
+ParamSchema GraspStage::Schema() {
+  ParamSchema s;
+  s.NumberList("approach_axis_in_hand", {0, 0, 1}, "direction the hand advances, in the hand frame")
+      .Number("advance_speed_mm_s", 15, "advance speed (mm/s)")
+      .Number("contact_force_n", 2.0, "force magnitude that counts as contact (N)")
+      .Number("max_advance_mm", 60, "fail when no contact after this travel (mm)")
+      .Number("close_timeout_s", 3.0, "fail when the gripper has not closed after this (s)")
+      .Number("turn_angle_deg", 90, "commanded valve rotation (deg; sign = direction about the valve axis)")
+      .Number("turn_rate_rad_s", 0.25, "valve turning speed (rad/s)")
+      .Number("force_gain_mm_s_per_n", 1.5, "compliance: hand velocity per newton of measured force")
+      .Number("max_force_n", 60, "fail (safely) above this force magnitude (N)");
+  return s;
+}
+
+namespace {
+Eigen::Vector3d Vec3Param(const Value& v) {
+  const auto d = v.AsDoubleList();
+  if (d.size() != 3) v.Fail("expected 3 numbers");
+  return Eigen::Vector3d(d[0], d[1], d[2]);
+}
+}  // namespace
+
+void GraspStage::Enter(StageContext& ctx) {
+  mode_ = Mode::kAdvance;
+  mode_start_s_ = ctx.time_s();
+  contact_ = {false, false};
+  turned_rad_ = 0;
+  for (int arm : ctx.arms()) start_p_[arm] = ctx.frames().T_base(std::string("hand_") + ArmName(arm)).translation();
+  // The valve pose believed at the end of coarse alignment, carried through the
+  // base's odometry (the base has not moved since).
+  if (ctx.poses().count("T_world_valve"))
+    T_base_valve_ = ctx.frames().T_base("world") * ctx.poses().at("T_world_valve");
+  else
+    throw Error(ExitCode::kConfig, "grasp: no valve pose (the grasp stage must follow coarse_align)");
+}
+
+StageOutput GraspStage::Step(StageContext& ctx, const Observation& obs) {
+  StageOutput out;
+  const double t = ctx.time_s();
+  const FrameTree& frames = ctx.frames();
+  const Eigen::Vector3d axis_hand = Vec3Param(p_.At("approach_axis_in_hand")).normalized();
+  double max_force = 0;
+  for (int arm : ctx.arms()) {
+    const double f = obs.arms[arm].wrench.head<3>().norm();
+    max_force = std::max(max_force, f);
+    ctx.errors().Set(std::string("force_") + ArmName(arm) + "_n", f);
+  }
+  if (max_force > p_.At("max_force_n").AsDouble()) {
+    out.status = {StageState::kFailed, max_force, "force " + std::to_string(max_force) + " N above max_force_n"};
+    return out;
+  }
+  switch (mode_) {
+    case Mode::kAdvance: {
+      bool all = true;
+      for (int arm : ctx.arms()) {
+        const std::string name = ArmName(arm);
+        const Transform& T_base_hand = frames.T_base("hand_" + name);
+        if (obs.arms[arm].wrench.head<3>().norm() >= p_.At("contact_force_n").AsDouble()) contact_[arm] = true;
+        const double travel = (T_base_hand.translation() - start_p_[arm]).norm();
+        ctx.errors().Set("advance_" + name + "_mm", travel);
+        if (contact_[arm]) {
+          out.intent.hand_twist_in_base[arm] = Twist::Zero();
+          continue;
+        }
+        all = false;
+        if (travel > p_.At("max_advance_mm").AsDouble()) {
+          out.status = {StageState::kFailed, travel, "no contact on the " + name + " hand after " +
+                                                         std::to_string(static_cast<int>(travel)) + " mm"};
+          return out;
+        }
+        Twist tw = Twist::Zero();
+        tw.head<3>() = p_.At("advance_speed_mm_s").AsDouble() * (T_base_hand.linear() * axis_hand);
+        out.intent.hand_twist_in_base[arm] = tw;
+      }
+      if (all) {
+        mode_ = Mode::kClose;
+        mode_start_s_ = t;
+      }
+      break;
+    }
+    case Mode::kClose: {
+      bool all = true;
+      for (int arm : ctx.arms()) {
+        out.intent.gripper[arm] = GripperCommand::kClose;
+        out.intent.hand_twist_in_base[arm] = Twist::Zero();
+        all = all && obs.arms[arm].gripper_closed;
+      }
+      if (all) {
+        mode_ = Mode::kTurn;
+        mode_start_s_ = t;
+        for (int arm : ctx.arms()) turn_start_p_[arm] = frames.T_base(std::string("hand_") + ArmName(arm)).translation();
+      } else if (t - mode_start_s_ > p_.At("close_timeout_s").AsDouble()) {
+        out.status = {StageState::kFailed, 1, "gripper did not close"};
+        return out;
+      }
+      break;
+    }
+    case Mode::kTurn: {
+      const double goal = RadFromDeg(p_.At("turn_angle_deg").AsDouble());
+      const double dir = goal >= 0 ? 1.0 : -1.0;
+      const Eigen::Vector3d a = T_base_valve_.linear().col(2);  // valve axis = mark normal
+      const Eigen::Vector3d c = T_base_valve_.translation();
+      const Value* centre = ctx.task().At("target").Find("axis_point_in_valve_mm");
+      const Eigen::Vector3d c_base = centre ? Eigen::Vector3d(T_base_valve_ * Vec3Param(*centre)) : c;
+      // Turned angle from the hands' believed positions about the axis.
+      double angle_sum = 0;
+      int n = 0;
+      for (int arm : ctx.arms()) {
+        const Eigen::Vector3d r0 = turn_start_p_[arm] - c_base, r = frames.T_base(std::string("hand_") + ArmName(arm)).translation() - c_base;
+        const Eigen::Vector3d r0p = r0 - r0.dot(a) * a, rp = r - r.dot(a) * a;
+        angle_sum += std::atan2(r0p.cross(rp).dot(a), r0p.dot(rp));
+        ++n;
+      }
+      turned_rad_ = n ? angle_sum / n : 0;
+      ctx.errors().Set("turned_deg", DegFromRad(turned_rad_));
+      ctx.memory().Set("valve_turned_deg", DegFromRad(turned_rad_));
+      if (dir * turned_rad_ >= std::abs(goal)) {
+        for (int arm : ctx.arms()) out.intent.gripper[arm] = GripperCommand::kHold;
+        out.status = {StageState::kDone, 0, "valve turned " + std::to_string(DegFromRad(turned_rad_)).substr(0, 5) + " deg"};
+        return out;
+      }
+      const double w = dir * p_.At("turn_rate_rad_s").AsDouble();
+      for (int arm : ctx.arms()) {
+        const Transform& T_base_hand = frames.T_base(std::string("hand_") + ArmName(arm));
+        const Eigen::Vector3d r = T_base_hand.translation() - c_base;
+        const Eigen::Vector3d v_pos = w * a.cross(r);  // position part: along the circle
+        Eigen::Vector3d tangent = a.cross(r);
+        if (tangent.norm() > 1e-9) tangent.normalize();
+        // Force part: comply with the measured force (hand frame → base), except along the tangent.
+        Eigen::Vector3d f = T_base_hand.linear() * obs.arms[arm].wrench.head<3>();
+        f -= f.dot(tangent) * tangent;
+        Twist tw;
+        tw << v_pos + p_.At("force_gain_mm_s_per_n").AsDouble() * f, w * a;
+        out.intent.hand_twist_in_base[arm] = tw;
+        out.intent.gripper[arm] = GripperCommand::kClose;
+      }
+      out.status.error_norm = std::abs(goal) - dir * turned_rad_;
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace vgrasp::stages

@@ -1,0 +1,119 @@
+// Stage 1, searching (Table 4): look-then-move. The head sweeps pan (yaw) at each
+// tilt of a list; after a full sweep the body turns by a step; a sighting in
+// either head camera stops the scan and the head centres the mark (look), which
+// brings it into both cameras; the stage ends when both see it on
+// `confirm_frames` consecutive fresh frames.
+#include <cmath>
+
+#include "stages.h"
+
+namespace vgrasp::stages {
+
+ParamSchema SearchStage::Schema() {
+  ParamSchema s;
+  AddComponentParams(s, "detector", "color_marks", "detector of the red mark (blobs)");
+  s.Number("min_area_px", 20, "smallest blob area that counts as a sighting (px)")
+      .Integer("confirm_frames", 2, "consecutive fresh stereo frames with the mark in both cameras")
+      .Number("scan_yaw_max_rad", 1.2, "head pan sweep half-range (rad)")
+      .Number("scan_rate_rad_s", 0.5, "head pan speed while scanning (rad/s)")
+      .NumberList("scan_tilts_rad", {0.0, -0.25, 0.2}, "head tilts, one sweep each (rad)")
+      .Number("turn_step_rad", 1.2, "body turn between sweeps (rad)")
+      .Number("turn_rate_rad_s", 0.4, "body turn speed (rad/s)")
+      .Number("neck_gain", 1.5, "head centring gain (1/s)")
+      .Number("neck_max_rate_rad_s", 0.8, "head centring speed limit (rad/s)")
+      .Number("assumed_depth_mm", 5000, "depth of a mark seen in one camera only, for centring (mm)")
+      .Number("lost_after_s", 1.0, "return to scanning when a sighting is not renewed for this long (s)");
+  return s;
+}
+
+void SearchStage::Enter(StageContext&) {
+  mode_ = Mode::kScan;
+  tilt_index_ = 0;
+  direction_ = 1;
+  confirmed_ = 0;
+  reached_min_ = false;
+  last_seen_s_ = -1;
+  left_ = right_ = Sighting();
+}
+
+StageOutput SearchStage::Step(StageContext& ctx, const Observation& obs) {
+  StageOutput out;
+  FeatureDetector& det =
+      ctx.Detector(p_.At("detector").AsString(), ComponentParams(p_, "detector", Value::Map()));
+  const double min_area = p_.At("min_area_px").AsDouble();
+  Look(ctx, obs, "head_left", det, min_area, &left_);
+  Look(ctx, obs, "head_right", det, min_area, &right_);
+  const double t = ctx.time_s();
+  const bool fresh = left_.updated || right_.updated;
+  if (fresh && (left_.blob || right_.blob)) last_seen_s_ = t;
+  if (left_.updated && right_.updated) confirmed_ = (left_.blob && right_.blob) ? confirmed_ + 1 : 0;
+
+  if (confirmed_ >= p_.At("confirm_frames").AsInt()) {
+    out.status = {StageState::kDone, 0, "red mark found in both head cameras"};
+    ctx.memory().Set("search_found_s", t);
+    return out;
+  }
+
+  const bool seen_recently = last_seen_s_ >= 0 && t - last_seen_s_ <= p_.At("lost_after_s").AsDouble();
+  if (seen_recently) mode_ = Mode::kCenter;
+  else if (mode_ == Mode::kCenter) mode_ = Mode::kScan;
+
+  const Eigen::Vector2d q = obs.neck_q;
+  const double neck_gain = p_.At("neck_gain").AsDouble(), neck_max = p_.At("neck_max_rate_rad_s").AsDouble();
+  const std::vector<double> tilts = p_.At("scan_tilts_rad").AsDoubleList();
+  const double yaw_max = p_.At("scan_yaw_max_rad").AsDouble();
+  switch (mode_) {
+    case Mode::kCenter: {
+      // Look: centre the mark using its ray at an assumed depth (only the direction matters).
+      const std::string cam = left_.blob ? "head_left" : "head_right";
+      const Sighting& s = left_.blob ? left_ : right_;
+      if (s.blob && ctx.frames().Has(cam)) {
+        const Eigen::Vector3d ray = ctx.model().camera(cam)->Unproject(s.blob->centroid);
+        const Eigen::Vector3d p_base =
+            ctx.frames().T_base(cam) * (ray.normalized() * p_.At("assumed_depth_mm").AsDouble());
+        out.intent.neck_q_dot = NeckTrack(ctx.model(), q, p_base, neck_gain, neck_max);
+      }
+      ctx.errors().Set("mode", "center");
+      break;
+    }
+    case Mode::kScan: {
+      const double tilt = tilts.empty() ? 0.0 : tilts[tilt_index_ % tilts.size()];
+      const double rate = p_.At("scan_rate_rad_s").AsDouble();
+      out.intent.neck_q_dot.y() = std::clamp(neck_gain * (tilt - q.y()), -neck_max, neck_max);
+      out.intent.neck_q_dot.x() = direction_ * rate;
+      if (direction_ > 0 && q.x() >= yaw_max) {
+        direction_ = -1;
+        if (reached_min_) {  // a full sweep at this tilt
+          reached_min_ = false;
+          if (++tilt_index_ % std::max<size_t>(1, tilts.size()) == 0) {
+            mode_ = Mode::kTurn;
+            turn_until_s_ = t + p_.At("turn_step_rad").AsDouble() / p_.At("turn_rate_rad_s").AsDouble();
+          }
+        }
+      } else if (direction_ < 0 && q.x() <= -yaw_max) {
+        direction_ = 1;
+        reached_min_ = true;
+      }
+      ctx.errors().Set("mode", "scan");
+      break;
+    }
+    case Mode::kTurn: {
+      // Move: turn the body with the head looking straight ahead.
+      out.intent.base_velocity.z() = p_.At("turn_rate_rad_s").AsDouble();
+      out.intent.neck_q_dot = (neck_gain * (Eigen::Vector2d(0, tilts.empty() ? 0.0 : tilts[0]) - q));
+      out.intent.neck_q_dot = SaturateNorm(out.intent.neck_q_dot, neck_max);
+      if (t >= turn_until_s_) {
+        mode_ = Mode::kScan;
+        direction_ = 1;
+        reached_min_ = false;
+      }
+      ctx.errors().Set("mode", "turn");
+      break;
+    }
+  }
+  ctx.errors().Set("confirmed_frames", confirmed_);
+  out.status.error_norm = left_.blob || right_.blob ? 0.5 : 1.0;
+  return out;
+}
+
+}  // namespace vgrasp::stages

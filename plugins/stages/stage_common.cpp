@@ -1,0 +1,165 @@
+#include "stage_common.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "vgrasp/io/yaml.h"
+#include "vgrasp/math/rotation.h"
+
+namespace vgrasp::stages {
+
+void AddComponentParams(ParamSchema& s, const std::string& key, const std::string& default_name,
+                        const std::string& doc) {
+  s.String(key, default_name, doc + " (component name)");
+  s.Map(key + "_params", "parameters of " + key + " (default: the stage's own choice)");
+}
+
+Value ComponentParams(const Value& params, const std::string& key, const Value& defaults) {
+  const Value* p = params.Find(key + "_params");
+  return p && p->IsMap() ? *p : defaults;
+}
+
+void Look(StageContext& ctx, const Observation& obs, const std::string& camera, FeatureDetector& detector,
+          double min_area_px, Sighting* last) {
+  last->updated = false;
+  auto it = obs.cameras.find(camera);
+  if (it == obs.cameras.end() || !it->second.fresh || it->second.image.empty()) return;
+  if (it->second.stamp_s == last->stamp_s) return;
+  const Features f = detector.Detect(it->second.image, ctx.model().camera(camera));
+  last->stamp_s = it->second.stamp_s;
+  last->updated = true;
+  last->blob.reset();
+  last->quad.reset();
+  for (const auto& b : f.blobs)
+    if (b.area_px >= min_area_px) {
+      last->blob = b;
+      break;
+    }
+  if (!f.quads.empty()) last->quad = f.quads.front();
+  Value v = Value::Map();
+  if (last->blob) v.Set("blob", BlobToValue(*last->blob));
+  if (last->quad) {
+    Value corners = Value::List();
+    for (const auto& c : last->quad->corners) corners.Append(Value::List({Value(c.x()), Value(c.y())}));
+    v.Set("quad", corners);
+  }
+  if (!f.message.empty()) v.Set("message", f.message);
+  ctx.features().Set(camera, v);
+}
+
+std::optional<Eigen::Vector3d> Triangulate(const CameraModel& left, const CameraModel& right,
+                                           const Transform& T_right_left, const Eigen::Vector2d& px_left,
+                                           const Eigen::Vector2d& px_right) {
+  const Transform T_left_right = T_right_left.inverse();
+  const Eigen::Vector3d d1 = left.Unproject(px_left).normalized();
+  const Eigen::Vector3d d2 = (T_left_right.linear() * right.Unproject(px_right)).normalized();
+  const Eigen::Vector3d o2 = T_left_right.translation();
+  // min |s d1 − (o2 + t d2)|² → [d1·d1  −d1·d2; d1·d2  −d2·d2] [s; t] = [d1·o2; d2·o2]
+  const double b = d1.dot(d2);
+  const double den = 1 - b * b;
+  if (den < 1e-10) return std::nullopt;
+  const double e = d1.dot(o2), f = d2.dot(o2);
+  const double s = (e - b * f) / den;
+  const double t = (b * e - f) / den;
+  if (s <= 0 || t <= 0) return std::nullopt;
+  return Eigen::Vector3d(0.5 * (s * d1 + o2 + t * d2));
+}
+
+Eigen::Vector2d NeckTrack(const RobotModel& model, const Eigen::Vector2d& neck_q, const Eigen::Vector3d& p_base,
+                          double gain, double max_rate) {
+  auto image_point = [&](const Eigen::Vector2d& q) -> Eigen::Vector2d {
+    const Transform T_base_cam = model.neck.Forward(q) * model.T_head_cam;
+    const Eigen::Vector3d p = T_base_cam.inverse() * p_base;
+    if (p.z() < 1) return Eigen::Vector2d(1e3, 1e3);
+    return p.head<2>() / p.z();
+  };
+  const Eigen::Vector2d x = image_point(neck_q);
+  if (x.cwiseAbs().maxCoeff() > 1e2) return Eigen::Vector2d::Zero();  // behind the camera
+  Eigen::Matrix2d J;
+  const double h = 1e-5;
+  for (int j = 0; j < 2; ++j) {
+    Eigen::Vector2d dq = Eigen::Vector2d::Zero();
+    dq[j] = h;
+    J.col(j) = (image_point(neck_q + dq) - image_point(neck_q - dq)) / (2 * h);
+  }
+  const double lambda = 1e-3;
+  const Eigen::Vector2d q_dot = -gain * (J.transpose() * J + lambda * Eigen::Matrix2d::Identity()).ldlt().solve(J.transpose() * x);
+  return SaturateNorm(q_dot, max_rate);
+}
+
+Transform ValveFrameFromRect(const Transform& T_base_rect) {
+  Eigen::Vector3d z = T_base_rect.linear().col(2).normalized();
+  Eigen::Vector3d down(0, 0, -1);
+  Eigen::Vector3d y = down - down.dot(z) * z;
+  if (y.norm() < 1e-6) y = T_base_rect.linear().col(1);  // mark facing up/down: keep its own y
+  y.normalize();
+  const Eigen::Vector3d x = y.cross(z).normalized();
+  Eigen::Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = y;
+  R.col(2) = z;
+  return MakeTransform(R, T_base_rect.translation());
+}
+
+Transform TransformParam(const Value& v) {
+  if (v.IsList()) return ReadTransform(v);
+  std::vector<double> p = v.Has("p_mm") ? v.At("p_mm").AsDoubleList() : std::vector<double>{0, 0, 0};
+  std::vector<double> rpy = v.Has("rpy_deg") ? v.At("rpy_deg").AsDoubleList() : std::vector<double>{0, 0, 0};
+  if (p.size() != 3) v.At("p_mm").Fail("p_mm: expected 3 numbers");
+  if (rpy.size() != 3) v.At("rpy_deg").Fail("rpy_deg: expected 3 numbers");
+  const Eigen::Matrix3d R = RotZ(RadFromDeg(rpy[2])) * RotY(RadFromDeg(rpy[1])) * RotX(RadFromDeg(rpy[0]));
+  return MakeTransform(R, Eigen::Vector3d(p[0], p[1], p[2]));
+}
+
+Twist HandTwistFromCameraTwist(const Transform& T_base_hand, const Transform& T_hand_cam, const Twist& cam_twist) {
+  const Transform T_base_cam = T_base_hand * T_hand_cam;
+  const Eigen::Vector3d w = T_base_cam.linear() * cam_twist.tail<3>();
+  const Eigen::Vector3d v_cam = T_base_cam.linear() * cam_twist.head<3>();
+  // Rigid body: v_hand = v_cam + ω × (p_hand − p_cam).
+  const Eigen::Vector3d v_hand = v_cam + w.cross(T_base_hand.translation() - T_base_cam.translation());
+  Twist out;
+  out << v_hand, w;
+  return out;
+}
+
+Twist PoseServo(const Transform& T_base_hand, const Transform& T_base_goal, double k_pos, double k_rot,
+                double max_speed_mm_s, double max_rot_rad_s) {
+  const Eigen::Vector3d v = SaturateNorm(Eigen::Vector3d(k_pos * (T_base_goal.translation() - T_base_hand.translation())),
+                                         max_speed_mm_s);
+  // Rotation error E_R = R_hand_goal, as axis-angle in the hand frame → base.
+  const Eigen::Matrix3d R_hand_goal = T_base_hand.linear().transpose() * T_base_goal.linear();
+  const Eigen::Vector3d w = SaturateNorm(
+      Eigen::Vector3d(k_rot * (T_base_hand.linear() * AxisAngleFromRotation(R_hand_goal))), max_rot_rad_s);
+  Twist t;
+  t << v, w;
+  return t;
+}
+
+double WrapAngle(double a) {
+  a = std::fmod(a + M_PI, 2 * M_PI);
+  if (a <= 0) a += 2 * M_PI;
+  return a - M_PI;
+}
+
+double WrapHalfTurn(double a) {
+  a = std::fmod(a + M_PI / 2, M_PI);
+  if (a <= 0) a += M_PI;
+  return a - M_PI / 2;
+}
+
+Value BlobToValue(const Blob& b) {
+  Value v = Value::Map();
+  v.Set("u", b.centroid.x());
+  v.Set("v", b.centroid.y());
+  v.Set("area_px", b.area_px);
+  v.Set("angle_rad", b.angle_rad);
+  return v;
+}
+
+Value Vec3ToValue(const Eigen::Vector3d& v) {
+  return Value::List({Value(v.x()), Value(v.y()), Value(v.z())});
+}
+
+const char* ArmName(int arm) { return arm == 0 ? "left" : "right"; }
+
+}  // namespace vgrasp::stages

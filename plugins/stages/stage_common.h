@@ -1,0 +1,80 @@
+// Helpers shared by the stage controllers of this plugin (not a public API).
+// Frames: base (robot, x forward, y left, z up), world (floor, odometry),
+// head_left (stereo rig = left camera, x right, y down, z forward). Units mm, rad.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+
+#include "vgrasp/control/stage_controller.h"
+#include "vgrasp/engine/stage_context.h"
+#include "vgrasp/math/rigid_transform.h"
+#include "vgrasp/perception/features.h"
+#include "vgrasp/plugin/param_schema.h"
+
+namespace vgrasp::stages {
+
+// Adds the detector name/params pair to a schema: `<key>` (string) and `<key>_params` (map).
+void AddComponentParams(ParamSchema& s, const std::string& key, const std::string& default_name,
+                        const std::string& doc);
+// The component params map: `<key>_params` if given, else `defaults`.
+Value ComponentParams(const Value& params, const std::string& key, const Value& defaults);
+
+// Latest detection per camera, refreshed only when the camera delivers a fresh frame.
+struct Sighting {
+  std::optional<Blob> blob;
+  std::optional<Quad> quad;
+  double stamp_s = -1;     // stamp of the frame the sighting comes from
+  bool updated = false;    // a fresh frame was processed this cycle
+};
+
+// Runs `detector` on camera `name` when its frame is fresh. Reports features
+// into ctx.features()[name]. Returns the sighting (kept in `last`).
+void Look(StageContext& ctx, const Observation& obs, const std::string& camera, FeatureDetector& detector,
+          double min_area_px, Sighting* last);
+
+// Midpoint triangulation of one point seen in both head cameras: p in the LEFT
+// camera frame (mm). nullopt for near-parallel rays or a point behind a camera.
+std::optional<Eigen::Vector3d> Triangulate(const CameraModel& left, const CameraModel& right,
+                                           const Transform& T_right_left, const Eigen::Vector2d& px_left,
+                                           const Eigen::Vector2d& px_right);
+
+// Neck velocities that bring the base-frame point into the centre of the left
+// head camera: q̇ = −k · J⁺ · x_n, with J = ∂x_n/∂q by finite differences on the
+// believed neck chain (so no sign convention is assumed).
+Eigen::Vector2d NeckTrack(const RobotModel& model, const Eigen::Vector2d& neck_q, const Eigen::Vector3d& p_base,
+                          double gain, double max_rate);
+
+// The valve frame from the rectangle pose: origin at the mark centre, z = the
+// mark normal (away from the robot), y = "down" (−z_base projected on the mark
+// plane), x = y × z. Removes the in-plane ambiguity of a square mark.
+Transform ValveFrameFromRect(const Transform& T_base_rect);
+
+// A transform parameter: 4x4 / 3x4 matrix, or {p_mm: [x,y,z], rpy_deg: [r,p,y]}
+// (R = Rz(y)·Ry(p)·Rx(r)).
+Transform TransformParam(const Value& v);
+
+// The hand twist (in base) that moves a camera rigidly attached to the hand with
+// the camera-frame twist [v; ω].
+Twist HandTwistFromCameraTwist(const Transform& T_base_hand, const Transform& T_hand_cam, const Twist& cam_twist);
+
+// P-law on a pose error: twist in base that moves the hand from T_base_hand to
+// T_base_goal (eq. 44 style), saturated.
+Twist PoseServo(const Transform& T_base_hand, const Transform& T_base_goal, double k_pos, double k_rot,
+                double max_speed_mm_s, double max_rot_rad_s);
+
+template <typename V>
+V SaturateNorm(const V& v, double max_norm) {
+  const double n = v.norm();
+  return n > max_norm && n > 0 ? V(v * (max_norm / n)) : v;
+}
+double WrapAngle(double a);       // to (−π, π]
+double WrapHalfTurn(double a);    // to (−π/2, π/2] (principal axes)
+
+Value BlobToValue(const Blob& b);
+Value Vec3ToValue(const Eigen::Vector3d& v);
+const char* ArmName(int arm);
+
+}  // namespace vgrasp::stages

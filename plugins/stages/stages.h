@@ -1,0 +1,116 @@
+// The five stage controllers (chapter §5, Table 4). Each declares its parameter
+// schema; the registry validates the scenario's params against it.
+#pragma once
+
+#include <array>
+#include <deque>
+
+#include "stage_common.h"
+
+namespace vgrasp::stages {
+
+// 1. search — look-then-move: head pan/tilt scan, body turns between scans, until
+// the red mark is seen in both head cameras.
+class SearchStage final : public StageController {
+ public:
+  static ParamSchema Schema();
+  explicit SearchStage(const Value& p) : p_(p) {}
+  void Enter(StageContext& ctx) override;
+  StageOutput Step(StageContext& ctx, const Observation& obs) override;
+
+ private:
+  enum class Mode { kScan, kTurn, kCenter };
+  Value p_;
+  Mode mode_ = Mode::kScan;
+  int tilt_index_ = 0, direction_ = 1, confirmed_ = 0;
+  double turn_until_s_ = 0, last_seen_s_ = -1;
+  bool reached_min_ = false;
+  Sighting left_, right_;
+};
+
+// 2. approach — PBVS on the triangulated mark centroid, eq. 42.
+class ApproachStage final : public StageController {
+ public:
+  static ParamSchema Schema();
+  explicit ApproachStage(const Value& p) : p_(p) {}
+  void Enter(StageContext& ctx) override;
+  StageOutput Step(StageContext& ctx, const Observation& obs) override;
+
+ private:
+  Value p_;
+  Sighting left_, right_;
+  std::optional<Eigen::Vector3d> p_world_target_;
+  double last_fix_s_ = -1;
+  int settled_ = 0;
+};
+
+// 3. coarse_align — body alignment (eq. 43) then arm PBVS (eq. 44) from the
+// rectangle pose in the head cameras.
+class CoarseAlignStage final : public StageController {
+ public:
+  static ParamSchema Schema();
+  explicit CoarseAlignStage(const Value& p) : p_(p) {}
+  void Enter(StageContext& ctx) override;
+  StageOutput Step(StageContext& ctx, const Observation& obs) override;
+
+ private:
+  enum class Mode { kBody, kSettle, kArms };
+  Value p_;
+  Mode mode_ = Mode::kBody;
+  Sighting left_, right_;
+  std::array<Sighting, 2> wrist_;
+  std::optional<Transform> T_world_valve_;  // filtered while the body moves
+  std::deque<Transform> settle_;            // T_base_valve samples while still
+  double last_fix_s_ = -1, mode_start_s_ = 0;
+  int body_ok_ = 0;
+  std::array<bool, 2> arm_done_ = {false, false};
+};
+
+// 4. precise_align — IBVS on the wrist camera, eq. 45–46.
+class PreciseAlignStage final : public StageController {
+ public:
+  static ParamSchema Schema();
+  explicit PreciseAlignStage(const Value& p) : p_(p) {}
+  void Enter(StageContext& ctx) override;
+  StageOutput Step(StageContext& ctx, const Observation& obs) override;
+
+  // f = (u, v, s, θ); e = (u* − u, v* − v, s/s* − 1, θ* − θ)   (eq. 45)
+  static Eigen::Vector4d FeatureError(const Eigen::Vector4d& f_star, const Eigen::Vector4d& f);
+  // Decoupled P-law (eq. 46): camera-frame twist [v; ω] from the error, with the
+  // depth Z (mm) and focal lengths (px) turning pixel errors into millimetres.
+  // Camera x right, y down, z forward: every sign is negative (see
+  // docs/algorithms.md, "Precise alignment").
+  static Twist CameraTwist(const Eigen::Vector4d& e, const Eigen::Vector4d& gains, double depth_mm, double fx,
+                           double fy);
+
+ private:
+  Value p_;
+  std::array<Sighting, 2> wrist_;
+  std::array<Eigen::Vector4d, 2> f_star_;
+  std::array<double, 2> last_seen_s_ = {-1, -1};
+  std::array<int, 2> ok_cycles_ = {0, 0};
+  std::array<std::optional<Twist>, 2> last_twist_;
+};
+
+// 5. grasp — advance until contact (force sensor), close, turn the valve with a
+// hybrid force/position law.
+class GraspStage final : public StageController {
+ public:
+  static ParamSchema Schema();
+  explicit GraspStage(const Value& p) : p_(p) {}
+  void Enter(StageContext& ctx) override;
+  StageOutput Step(StageContext& ctx, const Observation& obs) override;
+
+ private:
+  enum class Mode { kAdvance, kClose, kTurn };
+  Value p_;
+  Mode mode_ = Mode::kAdvance;
+  double mode_start_s_ = 0;
+  std::array<bool, 2> contact_ = {false, false};
+  std::array<Eigen::Vector3d, 2> start_p_;
+  std::array<Eigen::Vector3d, 2> turn_start_p_;
+  Transform T_base_valve_ = Transform::Identity();
+  double turned_rad_ = 0;
+};
+
+}  // namespace vgrasp::stages

@@ -1,0 +1,2 @@
+vgrasp_add_test(stages_controllers_test SOURCES stage_controllers_test.cpp)
+add_dependencies(stages_controllers_test stages)
