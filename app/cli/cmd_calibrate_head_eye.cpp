@@ -165,10 +165,11 @@ int RunHeadEye(const HeadEyeCliOptions& opts, const Context& ctx) {
   const HeadEyeResult& main = results.front();
   std::vector<int> outliers;
   std::vector<std::string> warnings = diag.warnings;
-  for (const auto& w : main.warnings) warnings.push_back(w);
+  for (const auto& r : results)
+    for (const auto& w : r.warnings) warnings.push_back(w);
   if (main.status != CalibrationStatus::kFailed)
     for (const auto& w : OutlierWarnings(main, &outliers)) warnings.push_back(w);
-  const bool degenerate = !diag.warnings.empty();
+  const bool degenerate = diag.degenerate;
 
   Value out = ResultValue(main, ds.setup, true);
   if (degenerate && main.status == CalibrationStatus::kOk) out.Set("status", "degenerate");

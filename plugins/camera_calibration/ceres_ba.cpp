@@ -85,20 +85,24 @@ class ReprojectionCost final : public ceres::CostFunction {
     residuals[0] = q->x() - obs_.x();
     residuals[1] = q->y() - obs_.y();
     if (!want) return true;
-    if (jacobians[0])
-      Eigen::Map<Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[0], 2, n_) = Jk;
+    if (jacobians[0]) {
+      Eigen::Map<Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor>> J0(jacobians[0], 2, n_);
+      J0 = Jk;
+    }
     if (jacobians[1]) {
       Eigen::Matrix<double, 3, 6> dp;
       dp.leftCols<3>() = -Skew(RX) * LeftJacobian(w1);
       dp.rightCols<3>().setIdentity();
-      Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>>(jacobians[1]) = Jp * R2 * dp;
+      Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> J1(jacobians[1]);
+      J1 = Jp * R2 * dp;
     }
     if (right_ && jacobians[2]) {
       const Eigen::Map<const Eigen::Vector3d> w2(params[2]);
       Eigen::Matrix<double, 3, 6> dp;
       dp.leftCols<3>() = -Skew(R2 * pL) * LeftJacobian(w2);
       dp.rightCols<3>().setIdentity();
-      Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>>(jacobians[2]) = Jp * dp;
+      Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> J2(jacobians[2]);
+      J2 = Jp * dp;
     }
     return true;
   }

@@ -38,6 +38,7 @@ class Refined : public HeadEyeCalibrator {
     params_.max_iterations = static_cast<int>(p.GetInt("max_iterations", 100));
     params_.per_axis_noise = p.GetBool("per_axis_noise", true);
     params_.base_frame = p.GetString("residual_frame", "camera") == "base";
+    params_.separable = p.GetString("mode", "joint") == "separable";
   }
   static ParamSchema Schema() {
     ParamSchema s;
@@ -46,6 +47,8 @@ class Refined : public HeadEyeCalibrator {
         .Integer("rounds", 3, "noise re-estimation rounds")
         .Integer("max_iterations", 100, "Levenberg-Marquardt iterations per round")
         .Bool("per_axis_noise", true, "estimate the translation noise per axis (else one value)")
+        .String("mode", "joint", "joint: rotation and translation together; separable: rotations first",
+                {"joint", "separable"})
         .String("residual_frame", "camera", "compare each sample's pattern pose in the camera or in the base",
                 {"camera", "base"});
     return s;

@@ -109,17 +109,6 @@ double Median(std::vector<double> v) {
   return m;
 }
 
-// Noise σ from residual entries: RMS of those within 3 MAD-σ (efficient on
-// few samples, yet an outlier sample does not inflate it).
-double RobustSigma(const std::vector<double>& abs_values) {
-  const double s0 = 1.4826 * Median(abs_values);
-  double sum = 0;
-  int n = 0;
-  for (double x : abs_values)
-    if (x <= 3 * s0) sum += x * x, ++n;
-  return n > 0 ? std::sqrt(sum / n) : s0;
-}
-
 struct Residual6 {
   Eigen::Vector3d rot;  // rad
   Eigen::Vector3d t;    // mm, camera axes
@@ -184,7 +173,7 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   double sigma_rot = 0;
   Eigen::Vector3d sigma_t = Eigen::Vector3d::Zero();
   for (int round = 0; round < std::max(1, params.rounds); ++round) {
-    // Robust noise estimate from the current residuals (RobustSigma),
+    // Robust noise estimate from the current residuals (1.4826·MAD about 0),
     // with floors so noise-free data stay well posed. Scaling the input
     // translations scales σ_t alike: the solution does not depend on units.
     const std::vector<Residual6> res = CameraResiduals(samples, X, Y, params.base_frame);
@@ -195,54 +184,68 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
         t_abs[k].push_back(std::abs(r.t[k]));
       }
     }
-    sigma_rot = std::max(RobustSigma(rot_abs), 1e-12);
-    for (int k = 0; k < 3; ++k) sigma_t[k] = std::max(RobustSigma(t_abs[k]), 1e-12 * scale_mm);
+    sigma_rot = std::max(1.4826 * Median(rot_abs), 1e-12);
+    for (int k = 0; k < 3; ++k) sigma_t[k] = std::max(1.4826 * Median(t_abs[k]), 1e-12 * scale_mm);
     if (!params.per_axis_noise) {
       std::vector<double> all(t_abs[0]);
       all.insert(all.end(), t_abs[1].begin(), t_abs[1].end());
       all.insert(all.end(), t_abs[2].begin(), t_abs[2].end());
-      sigma_t.setConstant(std::max(RobustSigma(all), 1e-12 * scale_mm));
+      sigma_t.setConstant(std::max(1.4826 * Median(all), 1e-12 * scale_mm));
     }
 
-    double dX[6] = {0, 0, 0, 0, 0, 0}, dY[6] = {0, 0, 0, 0, 0, 0};
-    ceres::Problem problem;
-    for (const auto& s : samples) {
-      const Transform A = s.T_base_head.inverse();
-      auto* f = new SampleResidual{A.rotation(),
-                                   X.rotation(),
-                                   Y.rotation(),
-                                   s.T_cam_pattern.rotation(),
-                                   A.translation(),
-                                   X.translation(),
-                                   Y.translation(),
-                                   s.T_cam_pattern.translation(),
-                                   1.0 / sigma_rot,
-                                   sigma_t.cwiseInverse(),
-                                   params.base_frame};
-      ceres::LossFunction* loss = nullptr;
-      const double a = params.loss_scale;
-      if (params.loss == "huber") loss = new ceres::HuberLoss(a);
-      else if (params.loss == "cauchy") loss = new ceres::CauchyLoss(a);
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SampleResidual, 6, 6, 6>(f), loss, dX, dY);
+    // stage 0: joint; 1: rotations only; 2: translations only (rotations fixed).
+    auto solve_stage = [&](int stage) {
+      double dX[6] = {0, 0, 0, 0, 0, 0}, dY[6] = {0, 0, 0, 0, 0, 0};
+      ceres::Problem problem;
+      for (const auto& s : samples) {
+        const Transform A = s.T_base_head.inverse();
+        auto* f = new SampleResidual{A.rotation(),
+                                     X.rotation(),
+                                     Y.rotation(),
+                                     s.T_cam_pattern.rotation(),
+                                     A.translation(),
+                                     X.translation(),
+                                     Y.translation(),
+                                     s.T_cam_pattern.translation(),
+                                     1.0 / sigma_rot,
+                                     stage == 1 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(sigma_t.cwiseInverse()),
+                                     params.base_frame};
+        ceres::LossFunction* loss = nullptr;
+        const double a = params.loss_scale;
+        if (params.loss == "huber") loss = new ceres::HuberLoss(a);
+        else if (params.loss == "cauchy") loss = new ceres::CauchyLoss(a);
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SampleResidual, 6, 6, 6>(f), loss, dX, dY);
+      }
+      if (stage != 0) {
+        const std::vector<int> fixed = stage == 1 ? std::vector<int>{3, 4, 5} : std::vector<int>{0, 1, 2};
+        problem.SetManifold(dX, new ceres::SubsetManifold(6, fixed));
+        problem.SetManifold(dY, new ceres::SubsetManifold(6, fixed));
+      }
+      ceres::Solver::Options opts;
+      TightOptions(&opts, params.max_iterations);
+      ceres::Solver::Summary summary;
+      ceres::Solve(opts, &problem, &summary);
+      total_iterations += static_cast<int>(summary.iterations.size());
+      X = MakeTransform(X.rotation() * RotationFromAxisAngle(Eigen::Vector3d(dX[0], dX[1], dX[2])),
+                        X.translation() + Eigen::Vector3d(dX[3], dX[4], dX[5]));
+      Y = MakeTransform(Y.rotation() * RotationFromAxisAngle(Eigen::Vector3d(dY[0], dY[1], dY[2])),
+                        Y.translation() + Eigen::Vector3d(dY[3], dY[4], dY[5]));
+    };
+    if (params.separable) {
+      solve_stage(1);
+      solve_stage(2);
+    } else {
+      solve_stage(0);
     }
-    ceres::Solver::Options opts;
-    TightOptions(&opts, params.max_iterations);
-    ceres::Solver::Summary summary;
-    ceres::Solve(opts, &problem, &summary);
-    total_iterations += static_cast<int>(summary.iterations.size());
-    X = MakeTransform(X.rotation() * RotationFromAxisAngle(Eigen::Vector3d(dX[0], dX[1], dX[2])),
-                      X.translation() + Eigen::Vector3d(dX[3], dX[4], dX[5]));
-    Y = MakeTransform(Y.rotation() * RotationFromAxisAngle(Eigen::Vector3d(dY[0], dY[1], dY[2])),
-                      Y.translation() + Eigen::Vector3d(dY[3], dY[4], dY[5]));
   }
   result.T_head_cam = X;
   result.T_base_pattern = Y;
   FinishHeadEyeResult(samples, &result, /*keep_base_pattern=*/true);
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "joint NLS over T_head_cam and T_base_pattern from shen2007, %s loss, %d rounds, %d iterations; "
+                "%s NLS over T_head_cam and T_base_pattern from shen2007, %s loss, %d rounds, %d iterations; "
                 "noise estimate %.3g deg, [%.3g %.3g %.3g] mm",
-                params.loss.c_str(), std::max(1, params.rounds), total_iterations, DegFromRad(sigma_rot), sigma_t[0],
+                params.separable ? "separable" : "joint", params.loss.c_str(), std::max(1, params.rounds), total_iterations, DegFromRad(sigma_rot), sigma_t[0],
                 sigma_t[1], sigma_t[2]);
   result.message = buf;
   return result;

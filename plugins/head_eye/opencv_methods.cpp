@@ -2,6 +2,8 @@
 // gripper2base = T_base_head, target2cam = T_cam_pattern, cam2gripper =
 // T_head_cam. OpenCV forms the motion pairs itself (every pair i < j in 4.x),
 // so HeadEyeOptions::pairing does not apply to these methods.
+#include <cstdio>
+
 #include "methods.h"
 #include "vgrasp/math/rotation.h"
 
@@ -50,6 +52,22 @@ HeadEyeResult SolveOpenCv(const std::vector<HeadEyeSample>& samples, int method,
   FinishHeadEyeResult(samples, &result);
   result.status = CalibrationStatus::kOk;
   result.message = "cv::calibrateHandEye (OpenCV " CV_VERSION "), all pairs formed by OpenCV";
+  // OpenCV <= 4.6's Tsai, Horaud and Daniilidis can return answers 90-180 deg
+  // off when motion pairs rotate by more than ~120 deg (no quaternion sign
+  // fix). Detect it against the chapter's method on the same data.
+  const HeadEyeResult ref = SolveShen2007(samples, HeadEyeOptions{}, Shen2007Params{});
+  if (ref.status != CalibrationStatus::kFailed &&
+      result.rms_rotation_deg > 3 * ref.rms_rotation_deg + 1.0) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "WARNING: %s (cv::calibrateHandEye, OpenCV %s) is inconsistent with the data: rms residual "
+                  "%.2f deg vs %.2f deg for shen2007 (a known OpenCV <= 4.6 failure on motion pairs over ~120 deg); "
+                  "do not use it",
+                  name.c_str(), CV_VERSION, result.rms_rotation_deg, ref.rms_rotation_deg);
+    result.warnings.push_back(buf);
+    result.status = CalibrationStatus::kDegenerate;
+    result.message += "; inconsistent with the data (see warning)";
+  }
   return result;
 }
 

@@ -2,9 +2,39 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace vgrasp::perception {
+namespace {
+
+struct LabelBox {
+  int area = 0, x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+  cv::Rect rect() const { return cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1); }
+};
+
+// Labels + per-label area and bounding box. (connectedComponentsWithStats is
+// ~8x slower than labelling alone on these small images.)
+std::vector<LabelBox> Label(const cv::Mat& mask, cv::Mat* labels) {
+  const int n = cv::connectedComponents(mask, *labels, 8, CV_32S, cv::CCL_GRANA);
+  std::vector<LabelBox> box(static_cast<size_t>(n));
+  for (int v = 0; v < labels->rows; ++v) {
+    const int* row = labels->ptr<int>(v);
+    for (int u = 0; u < labels->cols; ++u) {
+      const int l = row[u];
+      if (l == 0) continue;
+      LabelBox& b = box[static_cast<size_t>(l)];
+      ++b.area;
+      b.x0 = std::min(b.x0, u);
+      b.x1 = std::max(b.x1, u);
+      b.y0 = std::min(b.y0, v);
+      b.y1 = std::max(b.y1, v);
+    }
+  }
+  return box;
+}
+
+}  // namespace
 
 double ColorSpec::HueCentreDeg() const {
   double hi = hue_hi_deg;
@@ -82,16 +112,15 @@ std::vector<cv::Rect> CoarseRegions(const cv::Mat& bgr, const ColorSpec& c, int 
     small = bgr;
   }
   cv::Mat mask = ColorMask(small, c);
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  cv::Mat labels;
+  const std::vector<LabelBox> boxes = Label(mask, &labels);
   std::vector<cv::Rect> rects;
   const cv::Rect image(0, 0, bgr.cols, bgr.rows);
-  for (int i = 1; i < n; ++i) {
-    if (stats.at<int>(i, cv::CC_STAT_AREA) * double(step * step) < min_area_px / 4) continue;
-    cv::Rect r(stats.at<int>(i, cv::CC_STAT_LEFT) * step - pad_px,
-               stats.at<int>(i, cv::CC_STAT_TOP) * step - pad_px,
-               stats.at<int>(i, cv::CC_STAT_WIDTH) * step + 2 * pad_px + step,
-               stats.at<int>(i, cv::CC_STAT_HEIGHT) * step + 2 * pad_px + step);
+  for (size_t i = 1; i < boxes.size(); ++i) {
+    if (boxes[i].area * double(step * step) < min_area_px / 4) continue;
+    const cv::Rect b = boxes[i].rect();
+    cv::Rect r(b.x * step - pad_px, b.y * step - pad_px, b.width * step + 2 * pad_px + step,
+               b.height * step + 2 * pad_px + step);
     rects.push_back(r & image);
   }
   // Merge overlapping regions so a blob is processed once.
@@ -119,15 +148,14 @@ std::vector<ColorBlob> FineComponents(const cv::Mat& bgr, const cv::Rect& roi, c
     const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * morph_px + 1, 2 * morph_px + 1));
     cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k);
   }
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  cv::Mat labels;
+  const std::vector<LabelBox> boxes = Label(mask, &labels);
   std::vector<ColorBlob> out;
-  for (int i = 1; i < n; ++i) {
-    if (stats.at<int>(i, cv::CC_STAT_AREA) < min_area_px) continue;
-    const cv::Rect b(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                     stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+  for (size_t i = 1; i < boxes.size(); ++i) {
+    if (boxes[i].area < min_area_px) continue;
+    const cv::Rect b = boxes[i].rect();
     ColorBlob comp;
-    comp.mask = (labels(b) == i);
+    comp.mask = (labels(b) == static_cast<int>(i));
     const cv::Moments m = cv::moments(comp.mask, true);
     comp.area_px = m.m00;
     comp.bbox = cv::Rect(b.x + roi.x, b.y + roi.y, b.width, b.height);

@@ -74,15 +74,23 @@ class Hough {
     for (int t = 0; t < kTheta; ++t) {
       cos_[t] = std::cos(t * M_PI / kTheta);
       sin_[t] = std::sin(t * M_PI / kTheta);
+      cosf_[t] = static_cast<float>(cos_[t]);
+      sinf_[t] = static_cast<float>(sin_[t]);
     }
-    for (size_t i = 0; i < pts_.size(); ++i) Vote(i, +1);
+    // Vote with at most ~240 evenly spread points: the peaks only seed the
+    // sides (refined below), and voting is the detector's main cost.
+    stride_ = std::max<size_t>(1, pts_.size() / 240);
+    for (size_t i = 0; i < pts_.size(); i += stride_) Vote(i, +1);
   }
 
   // Next strongest line (votes ≥ min_votes), its support removed afterwards.
   bool Next(int min_votes, Line* line, int* support) {
-    const auto it = std::max_element(acc_.begin(), acc_.end());
-    if (*it < min_votes) return false;
-    const int idx = static_cast<int>(it - acc_.begin());
+    // Max by a vectorisable reduction, then its first index (max_element's
+    // branchy loop was the detector's hottest spot).
+    int top = 0;
+    for (const int v : acc_) top = std::max(top, v);
+    if (top < std::max(3, min_votes / static_cast<int>(stride_))) return false;
+    const int idx = static_cast<int>(std::find(acc_.begin(), acc_.end(), top) - acc_.begin());
     const int t = idx / nrho_, rb = idx % nrho_;
     Line l;
     l.n = {cos_[t], sin_[t]};
@@ -99,7 +107,7 @@ class Hough {
     for (size_t i = 0; i < pts_.size(); ++i) {
       if (!used_[i] && std::abs(l.Dist(pts_[i])) < 1.5) {
         used_[i] = true;
-        Vote(i, -1);
+        if (i % stride_ == 0) Vote(i, -1);
         ++count;
       }
     }
@@ -112,20 +120,21 @@ class Hough {
   }
 
  private:
-  static constexpr int kTheta = 180;
+  static constexpr int kTheta = 90;  // 2° bins: seeds only (refined by the TLS fits)
   void Vote(size_t i, int w) {
-    const Eigen::Vector2d q = pts_[i] - c_;
-    for (int t = 0; t < kTheta; ++t) {
-      const int rb = static_cast<int>(std::lround(q.x() * cos_[t] + q.y() * sin_[t])) + R_;
-      acc_[static_cast<size_t>(t) * nrho_ + rb] += w;
-    }
+    const float qx = static_cast<float>(pts_[i].x() - c_.x()), qy = static_cast<float>(pts_[i].y() - c_.y());
+    const float off = static_cast<float>(R_) + 0.5f;  // ρ + R + 0.5 > 0: truncation rounds
+    int* row = acc_.data();
+    for (int t = 0; t < kTheta; ++t, row += nrho_) row[static_cast<int>(qx * cosf_[t] + qy * sinf_[t] + off)] += w;
   }
   const std::vector<Eigen::Vector2d>& pts_;
   Eigen::Vector2d c_;
   std::vector<bool> used_;
   int R_ = 0, nrho_ = 0;
   std::vector<int> acc_;
+  size_t stride_ = 1;
   double cos_[kTheta], sin_[kTheta];
+  float cosf_[kTheta], sinf_[kTheta];
 };
 
 float Bilinear(const cv::Mat& img, double x, double y, bool* ok) {
@@ -249,6 +258,7 @@ class RectVertices : public FeatureDetector {
     Hough hough(ideal, centre);
     std::vector<Line> lines;
     const int min_votes = std::max(6, static_cast<int>(0.04 * ideal.size()));
+    // (support is counted over all points; votes over the decimated ones)
     for (int k = 0; k < 6; ++k) {
       Line l;
       int support = 0;
@@ -340,28 +350,29 @@ class RectVertices : public FeatureDetector {
         const Eigen::Vector2d q = a + t * (b - a);
         const Eigen::Vector2d qr = ToReal(cam, q);
         const Eigen::Vector2d nr = (ToReal(cam, q + side.n) - qr).normalized();
-        constexpr int kS = 13;  // s = −3 … +3 px, step 0.5
+        // Profile across the side, s = −3 … +3 px in 0.25 px steps. The edge is
+        // where the "area" under the normalised profile puts it: for a blurred,
+        // pixel-integrated step this is unbiased whatever the edge's phase
+        // against the pixel grid (a gradient-peak locator is biased towards
+        // half-pixel positions on axis-aligned edges).
+        constexpr int kS = 25;
+        constexpr double kStep = 0.25;
         float prof[kS];
         bool ok = true;
-        for (int j = 0; j < kS; ++j) {
-          const Eigen::Vector2d x = qr + (-3.0 + 0.5 * j) * nr - off;
+        for (int j = 0; j < kS && ok; ++j) {
+          const Eigen::Vector2d x = qr + (-3.0 + kStep * j) * nr - off;
           prof[j] = Bilinear(score, x.x(), x.y(), &ok);
         }
         if (!ok) continue;
-        int kbest = -1;
-        float gbest = 0;
-        float g[kS];
-        for (int j = 1; j + 1 < kS; ++j) {
-          g[j] = prof[j + 1] - prof[j - 1];
-          if (g[j] < gbest) gbest = g[j], kbest = j;
-        }
-        if (kbest <= 1 || kbest >= kS - 2) continue;  // edge not inside the window
-        const double den = g[kbest - 1] - 2 * g[kbest] + g[kbest + 1];
-        double delta = std::abs(den) > 1e-9 ? 0.5 * (g[kbest - 1] - g[kbest + 1]) / den : 0;
-        delta = std::clamp(delta, -1.0, 1.0);
-        const double s_edge = -3.0 + 0.5 * (kbest + delta);
+        const double A = (prof[0] + prof[1] + prof[2]) / 3.0;               // inside
+        const double B = (prof[kS - 1] + prof[kS - 2] + prof[kS - 3]) / 3.0;  // outside
+        const double contrast = A - B;
+        if (contrast < 10) continue;
+        double sum = 0;
+        for (int j = 0; j < kS; ++j) sum += std::clamp((prof[j] - B) / contrast, 0.0, 1.0);
+        const double s_edge = -3.0 + kStep * (sum - 0.5);
         pts.push_back(ToIdeal(cam, qr + s_edge * nr));
-        strength.push_back(-gbest);
+        strength.push_back(contrast);
       }
       if (pts.size() < 5) {
         *why = "too few edge points along a side";

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -156,6 +158,9 @@ std::vector<Prep> PrepareScene(const Scene& scene, const Transform& T_world_cam)
     const Transform T_cam_shape = T_cam_world * s.T_world_shape;
     const Eigen::Matrix3d R = T_cam_shape.linear();
     const Eigen::Vector3d o = T_cam_shape.translation();
+    // Back-face culling: the camera (origin) is behind a one-sided face.
+    if (s.one_sided && (s.kind == ShapeKind::kRect || s.kind == ShapeKind::kDisc) && R.col(2).dot(o) >= 0)
+      continue;
     Prep p;
     p.kind = s.kind;
     p.index = static_cast<int>(i);
@@ -190,12 +195,33 @@ std::vector<Prep> PrepareScene(const Scene& scene, const Transform& T_world_cam)
         break;
       case ShapeKind::kCylinder:
       case ShapeKind::kSphere: {
+        // The bounding box's six faces, each clipped at the near plane: the
+        // union of their projections bounds the solid even when it straddles
+        // the camera plane.
         const double z0 = s.kind == ShapeKind::kSphere ? -s.radius : 0;
         const double z1 = s.kind == ShapeKind::kSphere ? s.radius : s.length;
-        for (double x : {-s.radius, s.radius})
-          for (double y : {-s.radius, s.radius})
-            for (double z : {z0, z1}) pts.push_back(T_cam_shape * Eigen::Vector3d(x, y, z));
-        break;
+        const double rr = s.radius;
+        auto P = [&](double x, double y, double z) { return T_cam_shape * Eigen::Vector3d(x, y, z); };
+        const std::vector<std::vector<Eigen::Vector3d>> faces = {
+            {P(-rr, -rr, z0), P(rr, -rr, z0), P(rr, rr, z0), P(-rr, rr, z0)},
+            {P(-rr, -rr, z1), P(rr, -rr, z1), P(rr, rr, z1), P(-rr, rr, z1)},
+            {P(-rr, -rr, z0), P(rr, -rr, z0), P(rr, -rr, z1), P(-rr, -rr, z1)},
+            {P(-rr, rr, z0), P(rr, rr, z0), P(rr, rr, z1), P(-rr, rr, z1)},
+            {P(-rr, -rr, z0), P(-rr, rr, z0), P(-rr, rr, z1), P(-rr, -rr, z1)},
+            {P(rr, -rr, z0), P(rr, rr, z0), P(rr, rr, z1), P(rr, -rr, z1)}};
+        float b[4] = {kInf, -kInf, kInf, -kInf};
+        bool any = false;
+        for (const auto& f : faces) {
+          Prep tmp;
+          if (!ProjectBounds(f, true, tmp)) continue;
+          any = true;
+          b[0] = std::min(b[0], tmp.bounds[0]), b[1] = std::max(b[1], tmp.bounds[1]);
+          b[2] = std::min(b[2], tmp.bounds[2]), b[3] = std::max(b[3], tmp.bounds[3]);
+        }
+        if (!any) continue;
+        std::copy(b, b + 4, p.bounds);
+        out.push_back(p);
+        continue;
       }
     }
     if (!ProjectBounds(pts, polygon, p)) continue;
@@ -320,10 +346,17 @@ inline ShadeResult Shade(const Prep& p, float x, float y, float t, const float* 
       out.region += 1;
     }
   } else if (m.texture == TextureKind::kNoise) {
-    const float scale = 256.f / (m.cell_mm * 16.f);  // one lattice cell per cell_mm
-    const int i = static_cast<int>(std::floor(u * scale)) & 255;
-    const int j = static_cast<int>(std::floor(v * scale)) & 255;
-    mod = 1.f + m.noise_amplitude * NoiseTexture()[j * 256 + i];
+    // Bilinear lookup (16 texels per lattice cell of cell_mm), wrapping.
+    const float scale = 16.f / m.cell_mm;
+    const float fu = u * scale - 0.5f, fv = v * scale - 0.5f;
+    const float iu = std::floor(fu), iv = std::floor(fv);
+    const float au = fu - iu, av = fv - iv;
+    const int i0 = static_cast<int>(iu) & 255, j0 = static_cast<int>(iv) & 255;
+    const int i1 = (i0 + 1) & 255, j1 = (j0 + 1) & 255;
+    const std::vector<float>& T = NoiseTexture();
+    const float n = (1 - av) * ((1 - au) * T[j0 * 256 + i0] + au * T[j0 * 256 + i1]) +
+                    av * ((1 - au) * T[j1 * 256 + i0] + au * T[j1 * 256 + i1]);
+    mod = 1.f + m.noise_amplitude * n;
   }
   for (int k = 0; k < 3; ++k) out.rgb[k] = albedo[k] * mod * shade + m.emission;
   return out;
@@ -418,6 +451,20 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
         }
       }
     }
+  }
+  static const bool stats = std::getenv("VGRASP_SIM_RENDER_STATS") != nullptr;
+  if (stats) {
+    size_t total = 0;
+    std::vector<int> per_prim(preps.size(), 0);
+    for (const auto& c : tile_cands) {
+      total += c.size();
+      for (int i : c) per_prim[i]++;
+    }
+    std::fprintf(stderr, "render: %zu prims, %.2f candidates per tile\n", preps.size(),
+                 double(total) / tile_cands.size());
+    for (size_t i = 0; i < preps.size(); ++i)
+      if (per_prim[i] > static_cast<int>(tile_cands.size() / 4))
+        std::fprintf(stderr, "  %s in %d tiles\n", scene.primitives()[preps[i].index].name.c_str(), per_prim[i]);
   }
   if (!opt.antialias || table.samples <= 1) return;
 
@@ -614,10 +661,13 @@ int Scene::AddCylinder(const std::string& name, const Transform& T, double radiu
   prims_.push_back(p);
   const int index = static_cast<int>(prims_.size()) - 1;
   if (caps) {
-    AddDisc(name + "/cap0", T, radius, m);
+    // Outward normals: cap0 looks along -z, cap1 along +z.
+    Transform T0 = T;
+    T0.linear() = T.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    prims_[AddDisc(name + "/cap0", T0, radius, m)].one_sided = true;
     Transform T1 = T;
     T1.translation() = T * Eigen::Vector3d(0, 0, length);
-    AddDisc(name + "/cap1", T1, radius, m);
+    prims_[AddDisc(name + "/cap1", T1, radius, m)].one_sided = true;
   }
   return index;
 }
@@ -636,11 +686,12 @@ int Scene::AddSphere(const std::string& name, const Transform& T, double radius,
 void Scene::AddBox(const std::string& name, const Transform& T, const Eigen::Vector3d& size,
                    const Material& m) {
   const Eigen::Vector3d h = size / 2;
+  // Faces with outward z (one-sided, so the hidden half is culled).
   auto face = [&](const char* tag, const Eigen::Matrix3d& R, double offset, double hx, double hy) {
     Transform F = Transform::Identity();
-    F.linear() = R;
+    F.linear() = offset >= 0 ? R : Eigen::Matrix3d(R * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
     F.translation() = R.col(2) * offset;
-    AddRect(name + "/" + tag, T * F, hx, hy, m);
+    prims_[AddRect(name + "/" + tag, T * F, hx, hy, m)].one_sided = true;
   };
   Eigen::Matrix3d Rz = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d Rx;  // face normal +x: columns y, z, x

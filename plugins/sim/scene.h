@@ -68,6 +68,9 @@ struct Primitive {
   double radius = 0, length = 0;   // disc / cylinder / sphere (mm)
   Material material;
   bool visible = true;
+  // Rect/disc faces of closed solids: seen only from the side their z axis
+  // points to (back faces are culled before ray casting).
+  bool one_sided = false;
 };
 
 struct Light {

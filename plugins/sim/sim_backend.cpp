@@ -465,9 +465,11 @@ std::optional<GroundTruth> SimBackend::Truth() const {
   for (int j = 0; j < 2; ++j) {
     const std::string id = std::to_string(j);
     t.T_world["handle_" + id] = T_world_handle(j);
-    // Where a hand holds the handle: halfway along it, hand z into the valve.
+    // Where a hand holds the handle: the palm 10 mm off the wheel (or 20 mm from
+    // the handle's tip on a short handle), hand z into the valve.
+    const double depth = std::min(v.handle_length - 20, scenario_.robot.gripper.finger_length + 10);
     t.T_world["handle_" + id + "_grasp"] =
-        T_world_handle(j) * Translation(0, 0, v.handle_length / 2) * Rotation(RotX(M_PI));
+        T_world_handle(j) * Translation(0, 0, depth) * Rotation(RotX(M_PI));
     t.T_world["green_mark_" + id] = T_world_handle(j) * Translation(0, 0, 0.8);
   }
   for (const auto& b : scenario_.world.boards) t.T_world[b.name] = b.T_world_board;

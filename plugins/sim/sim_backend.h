@@ -17,6 +17,7 @@
 
 #include "renderer.h"
 #include "sim_scenario.h"
+#include "vgrasp/plugin/param_schema.h"
 #include "vgrasp/robot/robot_backend.h"
 
 namespace vgrasp::sim {

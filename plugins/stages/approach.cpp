@@ -47,10 +47,14 @@ StageOutput ApproachStage::Step(StageContext& ctx, const Observation& obs) {
   const FrameTree& frames = ctx.frames();
 
   if ((left_.updated || right_.updated) && left_.blob && right_.blob && std::abs(left_.stamp_s - right_.stamp_s) < 1e-3) {
-    const auto p_left = Triangulate(*ctx.model().camera("head_left"), *ctx.model().camera("head_right"),
-                                    ctx.model().T_right_left, left_.blob->centroid, right_.blob->centroid);
-    if (p_left) {
-      const Eigen::Vector3d p_world = frames.Get("world", "head_left") * *p_left;
+    double mark_area = 0;
+    if (const Value* t = ctx.task().Find("target"))
+      if (const Value* sz = t->Find("mark_size_mm")) mark_area = sz->AsDoubleList().at(0) * sz->AsDoubleList().at(1);
+    std::optional<Eigen::Vector3d> near;
+    if (p_world_target_) near = frames.Get("head_left", "world") * *p_world_target_;
+    const auto mark = MatchStereoBlobs(ctx, left_, right_, mark_area, 40, 0.25, 2.0, near, 800);
+    if (mark) {
+      const Eigen::Vector3d p_world = frames.Get("world", "head_left") * mark->p_left;
       const double a = p_.At("filter").AsDouble();
       p_world_target_ = p_world_target_ ? Eigen::Vector3d(a * p_world + (1 - a) * *p_world_target_) : p_world;
       last_fix_s_ = t;

@@ -17,7 +17,8 @@ ParamSchema GraspStage::Schema() {
       .Number("contact_force_n", 2.0, "force magnitude that counts as contact (N)")
       .Number("max_advance_mm", 60, "fail when no contact after this travel (mm)")
       .Number("close_timeout_s", 3.0, "fail when the gripper has not closed after this (s)")
-      .Number("turn_angle_deg", 90, "commanded valve rotation (deg; sign = direction about the valve axis)")
+      .Number("turn_angle_deg", 90, "commanded valve rotation (deg) about the valve axis pointing out of its face "
+                                     "(towards the robot): positive = counter-clockwise as the robot sees it")
       .Number("turn_rate_rad_s", 0.25, "valve turning speed (rad/s)")
       .Number("force_gain_mm_s_per_n", 1.5, "compliance: hand velocity per newton of measured force")
       .Number("max_force_n", 60, "fail (safely) above this force magnitude (N)");
@@ -110,7 +111,8 @@ StageOutput GraspStage::Step(StageContext& ctx, const Observation& obs) {
     case Mode::kTurn: {
       const double goal = RadFromDeg(p_.At("turn_angle_deg").AsDouble());
       const double dir = goal >= 0 ? 1.0 : -1.0;
-      const Eigen::Vector3d a = T_base_valve_.linear().col(2);  // valve axis = mark normal
+      // The valve axis = the mark normal, pointing out of the face (towards the robot).
+      const Eigen::Vector3d a = -T_base_valve_.linear().col(2);
       const Eigen::Vector3d c = T_base_valve_.translation();
       const Value* centre = ctx.task().At("target").Find("axis_point_in_valve_mm");
       const Eigen::Vector3d c_base = centre ? Eigen::Vector3d(T_base_valve_ * Vec3Param(*centre)) : c;

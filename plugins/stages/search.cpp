@@ -22,7 +22,9 @@ ParamSchema SearchStage::Schema() {
       .Number("neck_gain", 1.5, "head centring gain (1/s)")
       .Number("neck_max_rate_rad_s", 0.8, "head centring speed limit (rad/s)")
       .Number("assumed_depth_mm", 5000, "depth of a mark seen in one camera only, for centring (mm)")
-      .Number("lost_after_s", 1.0, "return to scanning when a sighting is not renewed for this long (s)");
+      .Number("lost_after_s", 1.0, "return to scanning when a sighting is not renewed for this long (s)")
+      .Integer("reject_after_pairs", 6, "stereo pairs with blobs but no mark-sized match before a red thing is ignored")
+      .Number("reject_cone_rad", 0.06, "ignored red things: blobs within this angle of one are skipped (rad)");
   return s;
 }
 
@@ -33,8 +35,25 @@ void SearchStage::Enter(StageContext&) {
   confirmed_ = 0;
   reached_min_ = false;
   last_seen_s_ = -1;
+  unmatched_pairs_ = 0;
+  rejected_world_.clear();
   left_ = right_ = Sighting();
 }
+
+namespace {
+double MarkArea(const StageContext& ctx) {
+  const Value* t = ctx.task().Find("target");
+  const Value* s = t ? t->Find("mark_size_mm") : nullptr;
+  if (!s) return 0;
+  const auto v = s->AsDoubleList();
+  return v.size() == 2 ? v[0] * v[1] : 0;
+}
+
+// Unit ray of a blob in world (for remembering rejected red things).
+Eigen::Vector3d RayInWorld(const StageContext& ctx, const std::string& cam, const Blob& b) {
+  return ctx.frames().Get("world", cam).linear() * ctx.model().camera(cam)->Unproject(b.centroid).normalized();
+}
+}  // namespace
 
 StageOutput SearchStage::Step(StageContext& ctx, const Observation& obs) {
   StageOutput out;
@@ -44,9 +63,40 @@ StageOutput SearchStage::Step(StageContext& ctx, const Observation& obs) {
   Look(ctx, obs, "head_left", det, min_area, &left_);
   Look(ctx, obs, "head_right", det, min_area, &right_);
   const double t = ctx.time_s();
+  // Drop blobs in the direction of red things already found not to be the mark.
+  auto drop_rejected = [&](Sighting& s, const std::string& cam) {
+    if (!s.updated || rejected_world_.empty() || !ctx.frames().Has(cam)) return;
+    std::vector<Blob> keep;
+    for (const auto& b : s.blobs) {
+      const Eigen::Vector3d r = RayInWorld(ctx, cam, b);
+      bool rejected = false;
+      for (const auto& d : rejected_world_) rejected |= std::acos(std::clamp(r.dot(d), -1.0, 1.0)) < p_.At("reject_cone_rad").AsDouble();
+      if (!rejected) keep.push_back(b);
+    }
+    s.blobs = keep;
+    s.blob.reset();
+    if (!keep.empty()) s.blob = keep.front();
+  };
+  drop_rejected(left_, "head_left");
+  drop_rejected(right_, "head_right");
   const bool fresh = left_.updated || right_.updated;
   if (fresh && (left_.blob || right_.blob)) last_seen_s_ = t;
-  if (left_.updated && right_.updated) confirmed_ = (left_.blob && right_.blob) ? confirmed_ + 1 : 0;
+  if (left_.updated && right_.updated) {
+    const auto mark = MatchStereoBlobs(ctx, left_, right_, MarkArea(ctx));
+    confirmed_ = mark ? confirmed_ + 1 : 0;
+    if (mark) ctx.errors().Set("mark_area_mm2", mark->area_mm2);
+    if (!mark && left_.blob && right_.blob) {
+      // Seen by both but not mark-like: after a few pairs, ignore it and scan on.
+      if (++unmatched_pairs_ >= p_.At("reject_after_pairs").AsInt()) {
+        rejected_world_.push_back(RayInWorld(ctx, "head_left", *left_.blob));
+        unmatched_pairs_ = 0;
+        last_seen_s_ = -1;
+        mode_ = Mode::kScan;
+      }
+    } else {
+      unmatched_pairs_ = 0;
+    }
+  }
 
   if (confirmed_ >= p_.At("confirm_frames").AsInt()) {
     out.status = {StageState::kDone, 0, "red mark found in both head cameras"};

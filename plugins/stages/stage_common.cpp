@@ -1,5 +1,7 @@
 #include "stage_common.h"
 
+#include <algorithm>
+
 #include <Eigen/Dense>
 #include <cmath>
 
@@ -29,11 +31,12 @@ void Look(StageContext& ctx, const Observation& obs, const std::string& camera, 
   last->stamp_s = it->second.stamp_s;
   last->updated = true;
   last->blob.reset();
+  last->blobs.clear();
   last->quad.reset();
   for (const auto& b : f.blobs)
     if (b.area_px >= min_area_px) {
-      last->blob = b;
-      break;
+      if (!last->blob) last->blob = b;
+      last->blobs.push_back(b);
     }
   if (!f.quads.empty()) last->quad = f.quads.front();
   Value v = Value::Map();
@@ -63,6 +66,35 @@ std::optional<Eigen::Vector3d> Triangulate(const CameraModel& left, const Camera
   const double t = (b * e - f) / den;
   if (s <= 0 || t <= 0) return std::nullopt;
   return Eigen::Vector3d(0.5 * (s * d1 + o2 + t * d2));
+}
+
+std::optional<StereoMark> MatchStereoBlobs(const StageContext& ctx, const Sighting& left, const Sighting& right,
+                                           double mark_area_mm2, double max_gap_mm, double min_ratio, double max_ratio,
+                                           const std::optional<Eigen::Vector3d>& near_left, double near_mm) {
+  const CameraModel* L = ctx.model().camera("head_left");
+  const CameraModel* R = ctx.model().camera("head_right");
+  if (!L || !R) return std::nullopt;
+  const Transform T_left_right = ctx.model().T_right_left.inverse();
+  const Eigen::Vector4d kl = L->intrinsics();
+  std::optional<StereoMark> best;
+  const size_t n = std::min<size_t>(left.blobs.size(), 6), m = std::min<size_t>(right.blobs.size(), 6);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < m; ++j) {
+      const auto p = Triangulate(*L, *R, ctx.model().T_right_left, left.blobs[i].centroid, right.blobs[j].centroid);
+      if (!p) continue;
+      // Gap between the two rays at the solution.
+      const Eigen::Vector3d d1 = L->Unproject(left.blobs[i].centroid).normalized();
+      const Eigen::Vector3d d2 = (T_left_right.linear() * R->Unproject(right.blobs[j].centroid)).normalized();
+      const Eigen::Vector3d o2 = T_left_right.translation();
+      const double gap = (*p - p->dot(d1) * d1).norm() + ((*p - o2) - (*p - o2).dot(d2) * d2).norm();
+      if (gap > max_gap_mm) continue;
+      const double z = p->z();
+      const double area_mm2 = left.blobs[i].area_px * z * z / (kl[0] * kl[1]);
+      if (mark_area_mm2 > 0 && (area_mm2 < min_ratio * mark_area_mm2 || area_mm2 > max_ratio * mark_area_mm2)) continue;
+      if (near_left && (*p - *near_left).norm() > near_mm) continue;
+      if (!best || gap < best->gap_mm) best = StereoMark{*p, gap, area_mm2};
+    }
+  return best;
 }
 
 Eigen::Vector2d NeckTrack(const RobotModel& model, const Eigen::Vector2d& neck_q, const Eigen::Vector3d& p_base,

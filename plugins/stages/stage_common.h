@@ -24,7 +24,8 @@ Value ComponentParams(const Value& params, const std::string& key, const Value& 
 
 // Latest detection per camera, refreshed only when the camera delivers a fresh frame.
 struct Sighting {
-  std::optional<Blob> blob;
+  std::optional<Blob> blob;  // the largest accepted blob
+  std::vector<Blob> blobs;   // all accepted blobs, largest first
   std::optional<Quad> quad;
   double stamp_s = -1;     // stamp of the frame the sighting comes from
   bool updated = false;    // a fresh frame was processed this cycle
@@ -40,6 +41,21 @@ void Look(StageContext& ctx, const Observation& obs, const std::string& camera, 
 std::optional<Eigen::Vector3d> Triangulate(const CameraModel& left, const CameraModel& right,
                                            const Transform& T_right_left, const Eigen::Vector2d& px_left,
                                            const Eigen::Vector2d& px_right);
+
+// The mark seen in both head cameras: among blob pairs, the one whose rays meet
+// best (gap below max_gap_mm) and whose physical size (area_px · Z²/(fx·fy))
+// is within [min_ratio, max_ratio] of the mark's area — this rejects other red
+// things (a red box is much larger). Optionally near `near_left` (mm, left camera).
+struct StereoMark {
+  Eigen::Vector3d p_left;  // mm, left camera frame
+  double gap_mm = 0;
+  double area_mm2 = 0;
+};
+std::optional<StereoMark> MatchStereoBlobs(const StageContext& ctx, const Sighting& left, const Sighting& right,
+                                           double mark_area_mm2, double max_gap_mm = 40, double min_ratio = 0.25,
+                                           double max_ratio = 2.0,
+                                           const std::optional<Eigen::Vector3d>& near_left = std::nullopt,
+                                           double near_mm = 600);
 
 // Neck velocities that bring the base-frame point into the centre of the left
 // head camera: q̇ = −k · J⁺ · x_n, with J = ∂x_n/∂q by finite differences on the

@@ -25,6 +25,8 @@ class SearchStage final : public StageController {
   int tilt_index_ = 0, direction_ = 1, confirmed_ = 0;
   double turn_until_s_ = 0, last_seen_s_ = -1;
   bool reached_min_ = false;
+  int unmatched_pairs_ = 0;
+  std::vector<Eigen::Vector3d> rejected_world_;  // directions of red things that are not the mark
   Sighting left_, right_;
 };
 

@@ -11,3 +11,11 @@ add_dependencies(camera_rig_tests camera_models)
 vgrasp_add_test(camera_geometry_tests SOURCES test_triangulation.cpp test_camera_io.cpp test_undistorter.cpp
                 LINK ${OpenCV_LIBS})
 add_dependencies(camera_geometry_tests camera_models)
+
+vgrasp_add_test(camera_calibration_tests SOURCES test_calibration.cpp test_calibration_rendered.cpp LINK ${OpenCV_LIBS})
+add_dependencies(camera_calibration_tests camera_models camera_calibration)
+
+# The stereo benchmark (tests/benchmarks/) loads both plugins at run time.
+if(TARGET bench_stereo_calibration)
+  add_dependencies(bench_stereo_calibration camera_models camera_calibration)
+endif()

@@ -151,5 +151,35 @@ TEST(CameraCli, UndistortRefusesWrongSizeAndExistingOutput) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
+// radial2 -> opencv in Kalibr format: the report's max disagreement bounds the
+// pixel difference of `camera project` between the two rigs.
+TEST(CameraCli, ConvertReportsDisagreementAndTheResultLoads) {
+  testing::TempDir tmp;
+  const std::string out = tmp / "camchain.yaml";
+  auto r = RunCli("camera convert --to opencv --format kalibr --json --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Value rep = ParseJson(r.out);
+  const double max_left = rep.At("cameras").At("left").At("max_px").AsDouble();
+  EXPECT_GT(max_left, 0);
+  EXPECT_LT(max_left, 3.0);
+  const std::string pts = PointsArg(TestPoints());
+  const auto a = RunCli("camera project --json --points '" + pts + "'");
+  const auto b = RunCli("camera project --json --rig " + out + " --points '" + pts + "'");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const Value pa = ParseJson(a.out).At("pixels"), pb = ParseJson(b.out).At("pixels");
+  EXPECT_EQ(ParseJson(b.out).At("model").AsString(), "opencv");
+  for (size_t i = 0; i < pa.size(); ++i) {
+    if (!ParseJson(a.out).At("in_image")[i].AsBool()) continue;
+    EXPECT_LE(std::hypot(pa[i][0].AsDouble() - pb[i][0].AsDouble(), pa[i][1].AsDouble() - pb[i][1].AsDouble()),
+              max_left + 1e-6);
+  }
+  r = RunCli("camera convert --format opencv --out " + (tmp / "cv.yml"));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("a radial2 camera cannot be written as an OpenCV file"), std::string::npos) << r.err;
+  r = RunCli("camera convert --format ros --out " + (tmp / "ros.yml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("ROS holds one camera"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace vgrasp

@@ -12,7 +12,10 @@
 #include <filesystem>
 #include <set>
 
+#include "vgrasp/calib/head_eye_calibrator.h"
 #include "vgrasp/engine/recorder.h"
+#include "vgrasp/plugin/registry.h"
+#include "vgrasp_ui/calibration_panel.h"
 #include "vgrasp_ui/camera_view.h"
 #include "vgrasp_ui/engine_session.h"
 #include "vgrasp_ui/main_window.h"
@@ -117,6 +120,23 @@ class ConsoleTest : public QObject {
     QCOMPARE(window.stage_panel()->StateOf("approach"), QString("aborted"));
     QVERIFY(window.session()->last_command().IsZero());
     QCOMPARE(window.session()->state(), vgrasp::EngineState::kAborted);
+  }
+
+  void calibrationPanelComparesMethodsOnARealDataset() {
+    // MoveIt Calibration's 50 eye-to-hand samples (BSD, copied into tests/data).
+    const std::string data = std::string(VGRASP_SOURCE_DIR) + "/tests/data/moveit/pose_samples.json";
+    if (!std::filesystem::exists(data)) QSKIP("tests/data/moveit/pose_samples.json not present");
+    vgrasp::Registry::Default().AddDefaultSearchPaths();
+    vgrasp::Registry::Default().Load();
+    MainWindow window;
+    QVERIFY2(window.calibration()->RunOnDataset(data), qPrintable(window.calibration()->status()));
+    QVERIFY(window.calibration()->method_rows() >= 2);
+    int ok = 0;
+    for (const auto& r : window.calibration()->results())
+      if (r.status == vgrasp::CalibrationStatus::kOk && r.residuals.size() == 50) ++ok;
+    QVERIFY2(ok >= 1, "no method calibrated the MoveIt set");
+    QVERIFY(!window.calibration()->RunOnDataset("/nonexistent/dataset.yaml"));
+    QVERIFY(window.calibration()->status().contains("/nonexistent/dataset.yaml"));
   }
 
   void opensARecordingAndScrubs() {

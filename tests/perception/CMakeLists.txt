@@ -3,3 +3,8 @@
 vgrasp_add_test(perception_rectangle_pose SOURCES test_rectangle_pose.cpp LINK ${OpenCV_LIBS})
 vgrasp_add_test(perception_plugin SOURCES test_detectors.cpp test_estimators.cpp LINK ${OpenCV_LIBS})
 add_dependencies(perception_plugin perception)
+vgrasp_add_test(perception_cli SOURCES test_cli_measure.cpp LINK ${OpenCV_LIBS})
+add_dependencies(perception_cli perception)
+if(TARGET camera_models)
+  add_dependencies(perception_cli camera_models)  # the embedded rig's radial2 cameras
+endif()

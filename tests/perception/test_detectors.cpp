@@ -94,7 +94,9 @@ TEST_P(RectVerticesAccuracy, CornersSubPixelWithDistortionAndClutter) {
   // good to ~0.03 px and ~50 of them fit a side; blur is symmetric; what is left
   // is the renderer's 4x4 super-sampling (≤ 1/8 px) and the lens model's
   // curvature across the side's length. 0.25 px is 2x the worst we measured.
-  EXPECT_LT(MaxCornerError(q, truth), 0.25);
+  const double err = MaxCornerError(q, truth);
+  std::cout << "max corner error " << err << " px, edge rms " << q.edge_rms_px << " px\n";
+  EXPECT_LT(err, 0.25);
   EXPECT_FALSE(q.occluded_corner);
   EXPECT_LT(q.edge_rms_px, 0.3);
   EXPECT_GT(SignedArea(q.corners), 0);
@@ -126,6 +128,7 @@ TEST(RectVertices, OccludedCornerIsInferredFromTheSides) {
   ASSERT_GE(q.occluded_index, 0);
   // The hidden corner is the intersection of the two partly visible sides; the
   // sides are shorter, so allow 2x the unoccluded bound.
+  std::cout << "occluded corner error " << (q.corners[q.occluded_index] - truth[2]).norm() << " px\n";
   EXPECT_LT((q.corners[q.occluded_index] - truth[2]).norm(), 0.5);
   EXPECT_LT(MaxCornerError(q, truth), 0.5);
 }

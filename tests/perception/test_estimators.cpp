@@ -86,10 +86,10 @@ TEST(PoseEstimators, NoiseErrorsWithinCramerRaoMultiples) {
   const Matrix6d crb_st = CornerPoseCovariance(T, 100, 100, *rig.left, rig.right.get(), &rig.T_rl, sigma);
   struct Bound { std::string name; bool stereo; double rot_x, pos_x; };
   const std::vector<Bound> bounds = {
-      {"shape_constraint", false, 6.0, 3.0},       // not ML: n from the width sides alone
-      {"ippe", false, 2.0, 2.0},                   // near-ML on one camera
-      {"shape_constraint_stereo", true, 1.2, 1.2}, // ML on both images
-      {"stereo_triangulation", true, 10.0, 3.0},   // unweighted triangulation + 3-D fit
+      {"shape_constraint", false, 6.0, 3.0},       // not ML (n from the width sides alone): 4.1x, 1.7x
+      {"ippe", false, 2.0, 2.0},                   // near-ML on one camera: 1.04x, 1.01x
+      {"shape_constraint_stereo", true, 1.2, 1.2}, // ML on both images: 1.02x, 1.05x
+      {"stereo_triangulation", true, 10.0, 3.0},   // unweighted triangulation + 3-D fit: 8.1x, 1.6x
   };
   for (const Bound& b : bounds) {
     const Matrix6d& crb = b.stereo ? crb_st : crb_mono;

@@ -1,6 +1,19 @@
 # Simulator: kinematics, scenario, renderer and the `sim` robot backend.
 vgrasp_add_test(sim_dh_chain SOURCES test_dh_chain.cpp)
-vgrasp_add_test(sim_render SOURCES test_render.cpp LINK vgrasp_sim_render)
+vgrasp_add_test(sim_render SOURCES test_render.cpp LINK vgrasp_sim)
+vgrasp_add_test(sim_backend SOURCES test_sim_backend.cpp LINK vgrasp_sim)
+add_dependencies(sim_backend sim)
 if(TARGET camera_models)
   add_dependencies(sim_render camera_models)
+  add_dependencies(sim_backend camera_models)
+endif()
+
+# The render benchmark (tests/benchmarks/bench_render.cpp) drives the simulator
+# library directly; the benchmark folder is configured before this one.
+if(TARGET bench_render)
+  target_link_libraries(bench_render PRIVATE vgrasp_sim)
+  add_dependencies(bench_render sim)
+  if(TARGET camera_models)
+    add_dependencies(bench_render camera_models)
+  endif()
 endif()

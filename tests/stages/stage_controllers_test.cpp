@@ -265,7 +265,7 @@ TEST(GraspStage, AdvancesToContactClosesAndTurnsTheValve) {
   const StageOutput out = fx.h.RunUntilDone(60);
   ASSERT_EQ(out.status.state, StageState::kDone) << out.status.reason;
   // Both hands turned about the valve axis (mark normal through its centre) by ≥ 90°.
-  const Eigen::Vector3d a = fx.T_base_valve.linear().col(2), c = fx.T_base_valve.translation();
+  const Eigen::Vector3d a = -fx.T_base_valve.linear().col(2), c = fx.T_base_valve.translation();
   for (int arm = 0; arm < 2; ++arm) {
     Eigen::Vector3d r0 = p0[arm] - c, r = fx.h.hands()[arm].translation() - c;
     r0 -= r0.dot(a) * a;

@@ -23,6 +23,7 @@
 #include "vgrasp/engine/recorder.h"
 #include "vgrasp/error.h"
 #include "vgrasp/math/rotation.h"
+#include "vgrasp_ui/calibration_panel.h"
 #include "vgrasp_ui/camera_view.h"
 #include "vgrasp_ui/engine_session.h"
 #include "vgrasp_ui/frame_tree_panel.h"
@@ -163,6 +164,8 @@ void MainWindow::BuildUi() {
   frame_tree_ = new FrameTreePanel;
   tabs->addTab(stages_, "Stages");
   tabs->addTab(frame_tree_, "Frames");
+  calibration_ = new CalibrationPanel;
+  tabs->addTab(calibration_, "Calibration");
   side_layout->addWidget(tabs, 3);
   log_ = new QPlainTextEdit;
   log_->setReadOnly(true);

@@ -128,6 +128,8 @@ HeadEyeDiagnostics DiagnoseHeadEyeData(const std::vector<HeadEyeSample>& samples
     }
   }
 
+  d.degenerate = d.max_axis_angle_deg < limits.weak_axes_deg || d.rotation_condition > limits.ill_conditioned ||
+                 d.translation_condition > limits.ill_conditioned;
   if (d.max_axis_angle_deg < limits.weak_axes_deg)
     d.warnings.push_back(Fmt("WARNING: the motions' rotation axes span only %.2f deg; rotate the head about "
                              "clearly different axes (ideally > 30 deg apart)",

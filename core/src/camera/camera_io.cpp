@@ -35,7 +35,7 @@ CameraFileFormat ParseCameraFileFormat(const std::string& name) {
 
 CameraFileFormat DetectCameraFileFormat(const Value& doc) {
   if (!doc.IsMap()) return CameraFileFormat::kAuto;
-  if (doc.Has("image_size") && doc.Has("left")) return CameraFileFormat::kVgrasp;
+  if (doc.Has("image_size") && (doc.Has("left") || doc.Has("camera"))) return CameraFileFormat::kVgrasp;
   if (doc.Has("cam0")) return CameraFileFormat::kKalibr;
   if (doc.Has("camera_matrix") && doc.Has("distortion_model")) return CameraFileFormat::kRos;
   if (doc.Has("camera_matrix") || doc.Has("M1")) return CameraFileFormat::kOpenCv;
@@ -203,6 +203,7 @@ std::unique_ptr<CameraModel> CameraFromDocument(const Value& doc, const std::str
     case CameraFileFormat::kVgrasp: {
       int w = 0, h = 0;
       ReadImageSize(doc.At("image_size"), &w, &h);
+      if (doc.Has("camera")) return CameraModelFromValue(doc.At("camera"), w, h);  // one-camera file
       return CameraModelFromValue(doc.At(which == "right" ? "right" : "left"), w, h);
     }
     case CameraFileFormat::kKalibr: return KalibrCamera(KalibrCam(doc, which));
@@ -382,6 +383,7 @@ CameraFit FitCameraModel(const CameraModel& src, const std::string& target, cons
   for (int i = 0; i < static_cast<int>(names.size()); ++i) {
     const std::string& n = names[i];
     if (!o.rational && target == "opencv" && (n == "k4" || n == "k5" || n == "k6")) continue;
+    if (o.fix_k3 && target == "opencv" && n == "k3") continue;
     free.push_back(i);
   }
   // Samples: a grid over the whole image, borders included.

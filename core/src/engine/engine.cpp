@@ -58,8 +58,11 @@ Engine::Setup Engine::Setup::FromScenario(const Value& scenario, uint64_t seed) 
   s.model = RobotModel::FromScenario(scenario);
   const Value& backend = scenario.At("backend");
   const std::string name = backend.At("name").AsString();
+  // The backend gets the whole scenario (a simulator reads its TRUE sections;
+  // nothing comes back to the pipeline but observations) plus backend.params.
   Value params = Value::Map();
   if (const Value* p = backend.Find("params")) params = *p;
+  if (!params.Has("scenario")) params.Set("scenario", scenario);
   s.backend = Registry::Default().Create<RobotBackend>(name, params);
   return s;
 }

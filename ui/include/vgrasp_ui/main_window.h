@@ -25,6 +25,7 @@ class QTimer;
 
 namespace vgrasp::ui {
 
+class CalibrationPanel;
 class CameraView;
 class EngineSession;
 class FrameTreePanel;
@@ -48,6 +49,7 @@ class MainWindow : public QMainWindow {
   StagePanel* stage_panel() const { return stages_; }
   FrameTreePanel* frame_tree() const { return frame_tree_; }
   PlotPanel* plots() const { return plots_; }
+  CalibrationPanel* calibration() const { return calibration_; }
   CameraView* camera(const std::string& name) const;
   QPushButton* abort_button() const { return abort_; }
   QSlider* replay_slider() const { return replay_slider_; }
@@ -89,6 +91,7 @@ class MainWindow : public QMainWindow {
   StagePanel* stages_ = nullptr;
   FrameTreePanel* frame_tree_ = nullptr;
   PlotPanel* plots_ = nullptr;
+  CalibrationPanel* calibration_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QPushButton *open_ = nullptr, *start_ = nullptr, *pause_ = nullptr, *step_ = nullptr,
               *reset_ = nullptr, *abort_ = nullptr, *open_recording_ = nullptr;

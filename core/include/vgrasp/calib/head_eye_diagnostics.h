@@ -41,8 +41,10 @@ struct HeadEyeDiagnostics {
   // 2-norm condition numbers of the stacked linear systems.
   double rotation_condition = 0;     // eq. 20, 3n x 9
   double translation_condition = 0;  // eq. 26, 3n x 3
-  // Loud warnings for degenerate-but-solvable data.
+  // Loud warnings for degenerate-but-solvable data (and notes on weak motions).
   std::vector<std::string> warnings;
+  // Axes spread below weak_axes_deg or ill-conditioned: a result, but a poor one.
+  bool degenerate = false;
 };
 
 // Thresholds used by the checks (documented in docs/algorithms.md).

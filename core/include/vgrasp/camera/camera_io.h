@@ -12,7 +12,8 @@
 //   [fu, fv, pu, pv], `distortion_model` radtan | none, `distortion_coeffs`,
 //   `resolution`, and `cam1.T_cn_cnm1` (= T_right_left; Kalibr writes metres,
 //   we convert to mm).
-// - kVgrasp: our rig file (rig_file.h).
+// - kVgrasp: our rig file (rig_file.h), or a one-camera file
+//   {units: mm, image_size: [w, h], camera: {model: ..., ...}}.
 // These formats carry OpenCV's lens model; a radial2 camera is exported by first
 // fitting an opencv model to it over the image (FitCameraModel), which reports
 // the largest pixel disagreement — export functions refuse radial2 and say so.
@@ -60,6 +61,7 @@ struct CameraFitOptions {
   int grid_u = 40, grid_v = 30;    // fit samples, spread over the whole image incl. borders
   int check_step_px = 4;           // disagreement measured on this pixel grid (+ corners)
   bool rational = false;           // opencv target: also fit k4, k5, k6
+  bool fix_k3 = false;             // opencv target: keep k3 = 0 (Kalibr's radtan has no k3)
   int max_iterations = 100;
 };
 struct CameraFit {

@@ -1,0 +1,98 @@
+// vgrasp simulate render --scenario FILE --camera NAME --out PNG [--seed N] [--force] [--json]
+// Renders one camera of the simulator (robot_backend `sim`) at the scenario's
+// initial state and writes it as a PNG.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "subcommand.h"
+#include "vgrasp/io/resources.h"
+#include "vgrasp/io/yaml.h"
+#include "vgrasp/plugin/registry.h"
+#include "vgrasp/robot/robot_backend.h"
+
+namespace vgrasp::cli {
+namespace {
+
+struct SimulateRenderOptions {
+  std::string scenario = "valve";
+  std::string camera;
+  std::string out;
+  int64_t seed = -1;
+};
+
+int RunSimulateRender(const SimulateRenderOptions& opts, const Context& ctx) {
+  namespace fs = std::filesystem;
+  if (fs::path(opts.out).extension() != ".png")
+    throw Error(ExitCode::kUsage, "--out must name a .png file (got '" + opts.out + "')");
+  if (fs::exists(opts.out) && !ctx.force)
+    throw Error(ExitCode::kOutputExists, "refusing to overwrite '" + opts.out + "' (use --force)",
+                {.file = opts.out});
+  LoadPlugins(ctx);
+  Value scenario = LoadDocument(opts.scenario, "scenarios");
+  // Render only the requested camera.
+  Value sim = scenario.Find("sim") ? scenario.At("sim") : Value::Map();
+  Value cams = Value::List();
+  cams.Append(Value(opts.camera));
+  sim.Set("cameras", cams);
+  scenario.Set("sim", sim);
+  Value params = Value::Map();
+  params.Set("scenario", scenario);
+  const std::string backend_name =
+      scenario.Find("backend") && scenario.At("backend").Find("name") ? scenario.At("backend").At("name").AsString()
+                                                                       : std::string("sim");
+  auto backend = Registry::Default().Create<RobotBackend>(backend_name, params);
+  if (opts.seed >= 0) backend->Reset(static_cast<uint64_t>(opts.seed));
+  const Observation obs = backend->Observe();
+  auto it = obs.cameras.find(opts.camera);
+  if (it == obs.cameras.end() || it->second.image.empty())
+    throw Error(ExitCode::kTaskFailed, "backend '" + backend_name + "' gave no frame for camera '" + opts.camera + "'");
+  const Image& img = it->second.image;
+  cv::Mat m(img.height, img.width, img.channels == 3 ? CV_8UC3 : CV_8UC1, const_cast<uint8_t*>(img.data()));
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", m, png)) throw Error(ExitCode::kInternal, "PNG encoding failed");
+  // Atomic write: temp file, then rename.
+  const std::string tmp = opts.out + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw Error(ExitCode::kBadInput, "cannot write '" + opts.out + "'", {.file = opts.out});
+    f.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    if (!f) throw Error(ExitCode::kBadInput, "cannot write '" + opts.out + "'", {.file = opts.out});
+  }
+  fs::rename(tmp, opts.out);
+  if (ctx.json) {
+    Value v = Value::Map();
+    v.Set("camera", opts.camera);
+    v.Set("width", img.width);
+    v.Set("height", img.height);
+    v.Set("time_s", obs.time_s);
+    v.Set("out", opts.out);
+    PrintJson(v);
+  } else {
+    std::cout << "wrote " << opts.out << " (" << opts.camera << ", " << img.width << "x" << img.height
+              << ", t = " << obs.time_s << " s)\n";
+  }
+  return 0;
+}
+
+Action SetupSimulateRender(CLI::App& app, Context& ctx) {
+  auto opts = std::make_shared<SimulateRenderOptions>();
+  app.add_option("--scenario", opts->scenario, "Scenario file or embedded name")->capture_default_str();
+  app.add_option("--camera", opts->camera, "Camera to render")
+      ->required()
+      ->check(CLI::IsMember({"head_left", "head_right", "wrist_left", "wrist_right"}));
+  app.add_option("--out", opts->out, "Output PNG")->required();
+  app.add_option("--seed", opts->seed, "Noise seed (default: the scenario's)");
+  AddForceFlag(app, ctx);
+  AddJsonFlag(app, ctx);
+  return [opts, &ctx] { return RunSimulateRender(*opts, ctx); };
+}
+
+}  // namespace
+
+VGRASP_SUBCOMMAND("simulate render", "Render one simulated camera at the scenario's initial state",
+                  SetupSimulateRender);
+
+}  // namespace vgrasp::cli

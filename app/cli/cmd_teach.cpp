@@ -1,0 +1,200 @@
+// vgrasp teach [--scenario S] --out f_star.yaml: teach-by-showing for the
+// precise-alignment stage (chapter §5, eq. 45). In the simulator, the robot is
+// "shown" the grasp: base and hands are servoed on GROUND TRUTH to the taught
+// pre-grasp poses (task.target.pregrasp, relative to the true valve), then the
+// wrist cameras' green-mark features f* = (u, v, s, θ) are recorded, averaged
+// over a few frames. This is the one place where truth drives the robot: it plays
+// the operator who positions the hand by hand. The pipeline never reads truth.
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+#include "run_task.h"
+#include "subcommand.h"
+#include "vgrasp/engine/frame_tree.h"
+#include "vgrasp/engine/safety_layer.h"
+#include "vgrasp/io/yaml.h"
+#include "vgrasp/math/rotation.h"
+#include "vgrasp/perception/feature_detector.h"
+#include "vgrasp/plugin/registry.h"
+
+namespace vgrasp::cli {
+namespace {
+
+struct TeachOptions {
+  std::string scenario = "valve";
+  std::string out;
+  int frames = 5;
+  double max_time_s = 120;
+};
+
+const StageSpec* FindStage(const std::vector<StageSpec>& stages, const std::string& controller) {
+  for (const auto& s : stages)
+    if (s.controller == controller) return &s;
+  return nullptr;
+}
+
+// Same construction as the stages' valve frame (z = mark normal away from the
+// robot, y = down in the plane), from the TRUE red-mark pose.
+Transform ValveFrame(const Transform& T_base_rect) {
+  const Eigen::Vector3d z = T_base_rect.linear().col(2).normalized();
+  Eigen::Vector3d y = Eigen::Vector3d(0, 0, -1) - Eigen::Vector3d(0, 0, -1).dot(z) * z;
+  y.normalize();
+  Eigen::Matrix3d R;
+  R.col(0) = y.cross(z).normalized();
+  R.col(1) = y;
+  R.col(2) = z;
+  return MakeTransform(R, T_base_rect.translation());
+}
+
+Transform PoseParam(const Value& v) {
+  if (v.IsList()) return ReadTransform(v);
+  auto p = v.Has("p_mm") ? v.At("p_mm").AsDoubleList() : std::vector<double>{0, 0, 0};
+  auto r = v.Has("rpy_deg") ? v.At("rpy_deg").AsDoubleList() : std::vector<double>{0, 0, 0};
+  if (p.size() != 3 || r.size() != 3) v.Fail("expected {p_mm: [x, y, z], rpy_deg: [r, p, y]}");
+  return MakeTransform(RotZ(RadFromDeg(r[2])) * RotY(RadFromDeg(r[1])) * RotX(RadFromDeg(r[0])),
+                       Eigen::Vector3d(p[0], p[1], p[2]));
+}
+
+int RunTeach(const TeachOptions& opts, const Context& ctx) {
+  LoadPlugins(ctx);
+  const Value scenario = LoadScenario(opts.scenario);
+  if (!ctx.force && std::ifstream(opts.out).good())
+    throw Error(ExitCode::kOutputExists, "output exists (use --force to overwrite)", {opts.out});
+  Engine::Setup setup = Engine::Setup::FromScenario(scenario, 1);
+  RobotBackend& backend = *setup.backend;
+  backend.Reset(1);
+  if (!backend.Truth())
+    throw Error(ExitCode::kConfig, "teach-by-showing needs a backend with ground truth (the simulator): backend '" +
+                                       scenario.At("backend").At("name").AsString() + "' has none");
+  const Value& task = scenario.At("task");
+  const Value& target = task.At("target");
+  const StageSpec* coarse = FindStage(setup.stages, "coarse_align");
+  const StageSpec* precise = FindStage(setup.stages, "precise_align");
+  if (!precise) throw Error(ExitCode::kConfig, "the task has no precise_align stage: nothing to teach", {scenario.where().file});
+  const double standoff = coarse ? coarse->params.GetDouble("standoff_mm", 620) : 620;
+  const double lateral = coarse ? coarse->params.GetDouble("lateral_offset_mm", 0) : 0;
+  const RobotModel& model = setup.model;
+  SafetyLayer safety(setup.limits, &model);
+  const double dt = setup.control_period_s;
+
+  auto truth_T = [&](const std::string& name) {
+    const auto t = backend.Truth();
+    auto it = t->T_world.find(name);
+    if (it == t->T_world.end()) throw Error(ExitCode::kConfig, "the backend's truth has no frame '" + name + "'");
+    return it->second;
+  };
+  // The true rectangle pose as the pose estimator reports it: z away from the camera.
+  const Transform T_world_rect = truth_T("red_mark") * MakeTransform(RotX(M_PI), Eigen::Vector3d::Zero());
+
+  bool base_done = false;
+  std::array<bool, 2> arm_done = {false, false};
+  double t = 0;
+  Observation obs;
+  while (true) {
+    obs = backend.Observe();
+    t = obs.time_s;
+    if (t > opts.max_time_s)
+      throw Error(ExitCode::kTaskFailed, "teach: could not reach the taught pose within " +
+                                             std::to_string(opts.max_time_s) + " s (unreachable pre-grasp pose?)");
+    const Transform T_world_base = truth_T("base");
+    const Transform T_base_valve = ValveFrame(T_world_base.inverse() * T_world_rect);
+    Command cmd = Command::Zero(model.arms[0].dof());
+    // Base: stand `standoff` in front of the mark, facing it (as coarse_align would).
+    Eigen::Vector3d n = T_base_valve.linear().col(2);
+    n.z() = 0;
+    n.normalize();
+    const Eigen::Vector3d p_star =
+        T_base_valve.translation() - standoff * n + lateral * Eigen::Vector3d(-n.y(), n.x(), 0);
+    const double yaw = std::atan2(n.y(), n.x());
+    if (!base_done) {
+      cmd.base_velocity = Eigen::Vector3d(1.0 * p_star.x(), 1.0 * p_star.y(), 1.5 * yaw);
+      if (p_star.head<2>().norm() < 0.5 && std::abs(yaw) < 2e-4) base_done = true;
+    } else {
+      bool all = true;
+      for (int arm : setup.arms) {
+        const Transform T_base_hand = T_world_base.inverse() * truth_T(std::string("hand_") + kArmNames[arm]);
+        const Transform goal = T_base_valve * PoseParam(target.At("pregrasp").At(kArmNames[arm]));
+        const PoseDifference d = ComparePoses(goal, T_base_hand);
+        arm_done[arm] = d.translation_mm < 0.02 && d.rotation_rad < 2e-4;
+        all = all && arm_done[arm];
+        Twist tw;
+        tw << 2.0 * (goal.translation() - T_base_hand.translation()),
+            2.0 * (T_base_hand.linear() * AxisAngleFromRotation(T_base_hand.linear().transpose() * goal.linear()));
+        cmd.arm_q_dot[arm] = model.arms[arm].ResolveTwist(obs.arms[arm].q, tw);
+      }
+      if (all) break;
+    }
+    uint32_t flags = 0;
+    backend.Apply(safety.Clamp(cmd, obs, dt, &flags));
+    backend.Advance(dt);
+  }
+  // Hold still and record the features on fresh frames.
+  const Value det_params = precise->params.Has("detector_params") ? precise->params.At("detector_params") : Value::Map();
+  auto detector = Registry::Default().Create<FeatureDetector>(precise->params.GetString("detector", "color_marks"), det_params);
+  Value f_star = Value::Map();
+  Value taught = Value::Map();
+  for (int arm : setup.arms) {
+    const std::string cam = std::string("wrist_") + kArmNames[arm];
+    Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+    int n = 0;
+    const double t_start = t;
+    while (n < opts.frames) {
+      uint32_t flags = 0;
+      backend.Apply(safety.Clamp(Command::Zero(model.arms[0].dof()), obs, dt, &flags));
+      backend.Advance(dt);
+      obs = backend.Observe();
+      t = obs.time_s;
+      if (t - t_start > 10) throw Error(ExitCode::kNotFound, "teach: no green mark in the " + cam + " camera at the taught pose");
+      auto it = obs.cameras.find(cam);
+      if (it == obs.cameras.end() || !it->second.fresh) continue;
+      const Features f = detector->Detect(it->second.image, model.camera(cam));
+      if (f.blobs.empty()) continue;
+      const Blob& b = f.blobs.front();
+      sum += Eigen::Vector4d(b.centroid.x(), b.centroid.y(), b.area_px, b.angle_rad);
+      ++n;
+    }
+    sum /= n;
+    Value fv = Value::Map();
+    fv.Set("u", sum[0]);
+    fv.Set("v", sum[1]);
+    fv.Set("s", sum[2]);
+    fv.Set("theta_rad", sum[3]);
+    f_star.Set(kArmNames[arm], fv);
+    const Transform T_world_base = truth_T("base");
+    const Transform T_base_valve = ValveFrame(T_world_base.inverse() * T_world_rect);
+    taught.Set(kArmNames[arm], TransformToValue(T_base_valve.inverse() * T_world_base.inverse() *
+                                                truth_T(std::string("hand_") + kArmNames[arm])));
+  }
+  Value doc = Value::Map();
+  doc.Set("units", "px");
+  doc.Set("comment", "f* = (u, v, s, theta) of the green handle marks at the taught pre-grasp poses (vgrasp teach)");
+  doc.Set("scenario", scenario.where().file);
+  doc.Set("f_star", f_star);
+  doc.Set("T_valve_hand_taught", taught);
+  SaveTextFile(opts.out, ToYaml(doc), ctx.force);
+  if (ctx.json) {
+    PrintJson(doc);
+  } else {
+    std::cout << "taught f* (" << opts.frames << " frames each) at t = " << t << " s:\n" << ToYaml(f_star)
+              << "written to " << opts.out << " (copy f_star into the scenario's task: section)\n";
+  }
+  return 0;
+}
+
+Action SetupTeach(CLI::App& app, Context& ctx) {
+  auto opts = std::make_shared<TeachOptions>();
+  app.add_option("--scenario", opts->scenario, "Scenario file or embedded name (default: valve)");
+  app.add_option("--out", opts->out, "Output YAML with f* per arm")->required();
+  app.add_option("--frames", opts->frames, "Frames averaged per camera")->check(CLI::PositiveNumber);
+  AddJsonFlag(app, ctx);
+  AddForceFlag(app, ctx);
+  return [opts, &ctx] { return RunTeach(*opts, ctx); };
+}
+
+}  // namespace
+
+VGRASP_SUBCOMMAND("teach", "Teach-by-showing: record the wrist features f* at the taught pre-grasp pose (simulator)",
+                  SetupTeach);
+
+}  // namespace vgrasp::cli

@@ -1,0 +1,121 @@
+// Head-eye calibration accuracy: every head_eye_calibrator side by side on
+// synthetic sets over noise levels and motion counts, many seeds. Prints
+// median and 90th-percentile rotation (deg) and translation (mm) errors of
+// T_head_cam; results are recorded in docs/benchmarks.md ("Head-eye calibration").
+//
+// Noise: camera pose (T_cam_pattern) rotation σ_r per axis and translation σ_t
+// per axis; the robot pose (T_base_head) gets σ_r/5 and σ_t/5.
+//
+//   bench_head_eye [--seeds=N] [--methods=a,b,...]   (Google Benchmark flags too)
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "head_eye/head_eye_synthetic.h"
+#include "vgrasp/calib/head_eye_calibrator.h"
+#include "vgrasp/plugin/registry.h"
+
+namespace {
+
+using namespace vgrasp;
+
+int g_seeds = 50;
+std::vector<std::string> g_methods = {"refined", "shen2007", "tsai_lenz", "park_martin",
+                                      "horaud",  "andreff",  "daniilidis"};
+
+struct Level {
+  double rot_deg, trans_mm;
+};
+// The range, both corners: rotation 0.05-1°, translation 0.1-2 mm.
+const std::vector<Level> kLevels = {{0.05, 0.1}, {0.05, 2.0}, {0.2, 0.5}, {0.5, 1.0}, {1.0, 0.1}, {1.0, 2.0}};
+const std::vector<int> kMotions = {3, 10, 30};
+
+double Quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+// "name" or "name:key=value:key=value" (parameters for variants).
+std::unique_ptr<HeadEyeCalibrator> MakeMethod(const std::string& spec) {
+  std::stringstream ss(spec);
+  std::string name, kv;
+  std::getline(ss, name, ':');
+  Value params = Value::Map();
+  while (std::getline(ss, kv, ':')) {
+    const size_t eq = kv.find('=');
+    const std::string val = kv.substr(eq + 1);
+    if (val == "true" || val == "false") params.Set(kv.substr(0, eq), val == "true");
+    else params.Set(kv.substr(0, eq), val);
+  }
+  return Registry::Default().Create<HeadEyeCalibrator>(name, params);
+}
+
+void BM_HeadEyeAccuracy(benchmark::State& state) {
+  Registry::Default().AddSearchPath(VGRASP_PLUGIN_DIR);
+  Registry::Default().Load();
+  std::vector<std::unique_ptr<HeadEyeCalibrator>> calibs;
+  for (const auto& m : g_methods) calibs.push_back(MakeMethod(m));
+  for (auto _ : state) {
+    std::printf("\nHead-eye accuracy, %d seeds per cell; error of T_head_cam: median / p90\n", g_seeds);
+    std::printf("| σ_r (deg) | σ_t (mm) | motions | method | rot median (deg) | rot p90 (deg) | trans median (mm) | "
+                "trans p90 (mm) |\n|---|---|---|---|---|---|---|---|\n");
+    for (const Level& lv : kLevels) {
+      for (int motions : kMotions) {
+        std::map<std::string, std::vector<double>> rot, tr;
+        for (int seed = 1; seed <= g_seeds; ++seed) {
+          testing::SyntheticHeadEyeOptions o;
+          o.motions = motions;
+          o.seed = static_cast<unsigned>(seed * 7919 + motions);
+          o.rot_noise_deg = lv.rot_deg;
+          o.trans_noise_mm = lv.trans_mm;
+          o.robot_rot_noise_deg = lv.rot_deg / 5;
+          o.robot_trans_noise_mm = lv.trans_mm / 5;
+          const auto data = testing::MakeSyntheticHeadEye(o);
+          for (size_t m = 0; m < calibs.size(); ++m) {
+            const HeadEyeResult r = calibs[m]->Calibrate(data.samples, {});
+            const PoseDifference d = ComparePoses(data.T_head_cam, r.T_head_cam);
+            rot[g_methods[m]].push_back(DegFromRad(d.rotation_rad));
+            tr[g_methods[m]].push_back(d.translation_mm);
+          }
+        }
+        for (const auto& m : g_methods) {
+          std::printf("| %.2f | %.1f | %d | %s | %.4f | %.4f | %.3f | %.3f |\n", lv.rot_deg, lv.trans_mm, motions,
+                      m.c_str(), Quantile(rot[m], 0.5), Quantile(rot[m], 0.9), Quantile(tr[m], 0.5),
+                      Quantile(tr[m], 0.9));
+        }
+      }
+    }
+    std::fflush(stdout);
+  }
+}
+BENCHMARK(BM_HeadEyeAccuracy)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--seeds=", 8) == 0) {
+      g_seeds = std::max(1, std::atoi(argv[i] + 8));
+    } else if (std::strncmp(argv[i], "--methods=", 10) == 0) {
+      g_methods.clear();
+      std::stringstream ss(argv[i] + 10);
+      std::string m;
+      while (std::getline(ss, m, ',')) g_methods.push_back(m);
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

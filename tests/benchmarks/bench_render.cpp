@@ -1,0 +1,91 @@
+// Simulator rendering speed: one 768x576 head frame (the chapter's radial2
+// camera) and one 640x480 wrist frame (opencv model), with and without
+// anti-aliasing, plus the one-off ray-table build. Single thread.
+// Results: docs/benchmarks.md, "Simulator rendering".
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "sim_backend.h"
+#include "vgrasp/io/resources.h"
+#include "vgrasp/plugin/registry.h"
+
+namespace {
+
+using vgrasp::Value;
+using vgrasp::sim::ParseSimScenario;
+using vgrasp::sim::SimBackend;
+
+void LoadPlugins() {
+  static bool done = [] {
+    vgrasp::Registry::Default().AddSearchPath(VGRASP_PLUGIN_DIR);
+    vgrasp::Registry::Default().Load();
+    return true;
+  }();
+  (void)done;
+}
+
+// The default scenario; `near`: the robot 1.4 m in front of the valve, looking at it.
+Value Scenario(bool near, int samples) {
+  Value doc = vgrasp::LoadDocument("valve", "scenarios");
+  Value sim = doc.At("sim");
+  Value render = sim.At("render");
+  render.Set("antialias_samples", samples);
+  sim.Set("render", render);
+  doc.Set("sim", sim);
+  if (near) {
+    const auto s = ParseSimScenario(doc);
+    const Eigen::Vector3d z = s.world.valve.T_world_valve.linear().col(2);
+    const Eigen::Vector3d p = s.world.valve.T_world_valve.translation() + 1400 * z;
+    Value robot = doc.At("robot");
+    Value base = robot.At("base");
+    Value pose = Value::Map();
+    pose.Set("x", p.x());
+    pose.Set("y", p.y());
+    pose.Set("yaw", std::atan2(-z.y(), -z.x()));
+    base.Set("initial_pose", pose);
+    robot.Set("base", base);
+    robot.Set("neck_q0_deg", Value::List({Value(0.0), Value(-22.0)}));
+    doc.Set("robot", robot);
+  }
+  return doc;
+}
+
+void RenderCamera(benchmark::State& state, const char* camera, bool near, int samples) {
+  LoadPlugins();
+  SimBackend sim(ParseSimScenario(Scenario(near, samples)), 0);
+  sim.RenderCamera(camera);  // builds the ray table once
+  for (auto _ : state) {
+    vgrasp::Image img = sim.RenderCamera(camera);
+    benchmark::DoNotOptimize(img.data());
+  }
+  state.counters["Mpix/s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * (std::string(camera).rfind("head", 0) == 0 ? 768 * 576 : 640 * 480) / 1e6,
+      benchmark::Counter::kIsRate);
+}
+
+void BM_HeadLeft_NearValve_AA4(benchmark::State& s) { RenderCamera(s, "head_left", true, 4); }
+void BM_HeadLeft_NearValve_AA1(benchmark::State& s) { RenderCamera(s, "head_left", true, 1); }
+void BM_HeadLeft_NearValve_AA16(benchmark::State& s) { RenderCamera(s, "head_left", true, 16); }
+void BM_HeadLeft_Start_AA4(benchmark::State& s) { RenderCamera(s, "head_left", false, 4); }
+void BM_WristLeft_Start_AA4(benchmark::State& s) { RenderCamera(s, "wrist_left", false, 4); }
+
+void BM_RayTableBuild_Radial2_768x576_AA4(benchmark::State& state) {
+  LoadPlugins();
+  const auto s = ParseSimScenario(Scenario(false, 4));
+  for (auto _ : state) {
+    auto t = vgrasp::sim::RayTable::Build(*s.robot.head_left, 4);
+    benchmark::DoNotOptimize(t.cx.data());
+  }
+}
+
+BENCHMARK(BM_HeadLeft_NearValve_AA4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HeadLeft_NearValve_AA1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HeadLeft_NearValve_AA16)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HeadLeft_Start_AA4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WristLeft_Start_AA4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RayTableBuild_Radial2_768x576_AA4)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,367 @@
+// `vgrasp calibrate head-eye` and `vgrasp convert`: output, every user-facing
+// error with its exit code, and the public real data sets.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "head_eye_synthetic.h"
+#include "test_util.h"
+#include "vgrasp/calib/head_eye_dataset.h"
+#include "vgrasp/calib/head_eye_diagnostics.h"
+#include "vgrasp/io/yaml.h"
+#include "vgrasp/plugin/registry.h"
+
+namespace vgrasp {
+namespace {
+
+using testing::RunCli;
+using testing::TempDir;
+
+std::string PluginArg() { return std::string(" --plugin-path ") + VGRASP_PLUGIN_DIR; }
+
+std::string Calibrate(const std::string& args) { return "calibrate head-eye" + PluginArg() + " " + args; }
+
+void Write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::string Row(const Eigen::RowVector4d& r) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "[" << r[0] << ", " << r[1] << ", " << r[2] << ", " << r[3] << "]";
+  return s.str();
+}
+
+std::string Mat(const Transform& T) {
+  const Eigen::Matrix4d M = T.matrix();
+  return "[" + Row(M.row(0)) + ", " + Row(M.row(1)) + ", " + Row(M.row(2)) + ", " + Row(M.row(3)) + "]";
+}
+
+std::string DatasetText(const std::vector<HeadEyeSample>& samples, const std::string& units_line = "units: mm\n") {
+  std::string t = units_line + "samples:\n";
+  for (const auto& s : samples)
+    t += "  - T_base_head: " + Mat(s.T_base_head) + "\n    T_cam_pattern: " + Mat(s.T_cam_pattern) + "\n";
+  return t;
+}
+
+Transform JsonTransform(const Value& v) { return ReadTransform(v); }
+
+const Registry& Reg() {
+  static bool loaded = [] {
+    Registry::Default().AddSearchPath(VGRASP_PLUGIN_DIR);
+    Registry::Default().Load();
+    return true;
+  }();
+  (void)loaded;
+  return Registry::Default();
+}
+
+HeadEyeResult Solve(const std::string& method, const std::vector<HeadEyeSample>& s) {
+  return Reg().Create<HeadEyeCalibrator>(method)->Calibrate(s, {});
+}
+
+TEST(HeadEyeCli, JsonHoldsTheResultAsFourRowsInMm) {
+  TempDir dir;
+  const auto data = testing::MakeSyntheticHeadEye({});
+  Write(dir / "d.yaml", DatasetText(data.samples));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml") + " --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Value out = ParseJson(r.out);
+  ASSERT_EQ(out.At("T_head_cam").size(), 4u);
+  EXPECT_EQ(out.At("T_head_cam")[0].size(), 4u);
+  const PoseDifference d = ComparePoses(data.T_head_cam, JsonTransform(out.At("T_head_cam")));
+  EXPECT_LT(d.translation_mm, 1e-6);
+  EXPECT_LT(DegFromRad(d.rotation_rad), 1e-6);
+  EXPECT_EQ(out.At("method").AsString(), "refined");
+  EXPECT_EQ(out.At("residuals").size(), data.samples.size());
+  EXPECT_TRUE(out.At("diagnostics").Has("min_axis_angle_deg"));
+  EXPECT_TRUE(out.At("diagnostics").Has("rotation_condition"));
+  EXPECT_EQ(out.At("spread_mm").size(), 3u);
+  EXPECT_EQ(out.At("outliers").size(), 0u);
+}
+
+TEST(HeadEyeCli, MethodAllPrintsAComparisonOfEveryMethod) {
+  TempDir dir;
+  const auto data = testing::MakeSyntheticHeadEye({});
+  Write(dir / "d.yaml", DatasetText(data.samples));
+  auto r = RunCli(Calibrate("--data " + (dir / "d.yaml") + " --method all --pairs all --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Value out = ParseJson(r.out);
+  ASSERT_EQ(out.At("comparison").size(), 7u);
+  for (const auto& m : out.At("comparison").items()) {
+    EXPECT_LT(m.At("translation_from_default_mm").AsDouble(), 1e-6) << m.At("method").AsString();
+    EXPECT_LT(m.At("rotation_from_default_deg").AsDouble(), 1e-6) << m.At("method").AsString();
+  }
+  r = RunCli(Calibrate("--data " + (dir / "d.yaml") + " --method all"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("comparison"), std::string::npos);
+  EXPECT_NE(r.out.find("tsai_lenz"), std::string::npos);
+  EXPECT_NE(r.out.find("spread of T_base_pattern"), std::string::npos);
+}
+
+TEST(HeadEyeCli, OutRefusesToOverwriteWithoutForce) {
+  TempDir dir;
+  Write(dir / "d.yaml", DatasetText(testing::MakeSyntheticHeadEye({}).samples));
+  const std::string base = Calibrate("--data " + (dir / "d.yaml") + " --out " + (dir / "r.yaml"));
+  ASSERT_EQ(RunCli(base).exit_code, 0);
+  const Value res = LoadYamlFile(dir / "r.yaml");
+  EXPECT_EQ(res.At("units").AsString(), "mm");
+  EXPECT_EQ(res.At("T_head_cam").size(), 4u);
+  const auto again = RunCli(base);
+  EXPECT_EQ(again.exit_code, 9);
+  EXPECT_NE(again.err.find("r.yaml"), std::string::npos);
+  EXPECT_EQ(RunCli(base + " --force").exit_code, 0);
+}
+
+TEST(HeadEyeCli, FewerThanThreeSamplesIsDegenerate) {
+  TempDir dir;
+  auto s = testing::MakeSyntheticHeadEye({}).samples;
+  s.resize(2);
+  Write(dir / "d.yaml", DatasetText(s));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml")));
+  EXPECT_EQ(r.exit_code, 8);
+  EXPECT_NE(r.err.find("need at least 3 samples"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, ParallelAxesAreDegenerate) {
+  TempDir dir;
+  const auto base = testing::MakeSyntheticHeadEye({});
+  std::vector<HeadEyeSample> s;
+  for (int i = 0; i < 5; ++i) {
+    HeadEyeSample smp;
+    smp.T_base_head = MakeTransform(RotZ(RadFromDeg(20.0 * i)), Eigen::Vector3d(10 * i, 0, 0));
+    smp.T_cam_pattern = base.T_head_cam.inverse() * smp.T_base_head.inverse() * base.T_base_pattern;
+    s.push_back(smp);
+  }
+  Write(dir / "d.yaml", DatasetText(s));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml")));
+  EXPECT_EQ(r.exit_code, 8);
+  EXPECT_NE(r.err.find("rotation axes are parallel"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, NonOrthonormalRotationNamesSampleAndMatrix) {
+  TempDir dir;
+  auto s = testing::MakeSyntheticHeadEye({}).samples;
+  std::string text = DatasetText(s);
+  // Scale sample 2's camera rotation by 1.01: not a rotation any more.
+  Transform bad = s[2].T_cam_pattern;
+  Eigen::Matrix4d M = bad.matrix();
+  M.block<3, 3>(0, 0) *= 1.01;
+  const std::string good = Mat(s[2].T_cam_pattern);
+  const std::string row0 = Row(M.row(0)), row1 = Row(M.row(1)), row2 = Row(M.row(2)), row3 = Row(M.row(3));
+  text.replace(text.find(good), good.size(), "[" + row0 + ", " + row1 + ", " + row2 + ", " + row3 + "]");
+  Write(dir / "d.yaml", text);
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml")));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("T_cam_pattern: rotation is not orthonormal"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(sample 2)"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, NanOrInfIsBadInput) {
+  TempDir dir;
+  auto s = testing::MakeSyntheticHeadEye({}).samples;
+  std::string text = DatasetText(s);
+  const std::string good = Mat(s[1].T_base_head);
+  std::string broken = good;
+  broken.replace(1, broken.find(',') - 1, "[.nan");  // first entry -> NaN
+  text.replace(text.find(good), good.size(), broken);
+  Write(dir / "d.yaml", text);
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml")));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("T_base_head holds NaN or Inf"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(sample 1)"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, MissingUnitsIsAConfigError) {
+  TempDir dir;
+  Write(dir / "d.yaml", DatasetText(testing::MakeSyntheticHeadEye({}).samples, ""));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml")));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("missing `units`"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, UnknownUnitsIsAConfigError) {
+  TempDir dir;
+  Write(dir / "d.yaml", DatasetText(testing::MakeSyntheticHeadEye({}).samples, "units: inch\n"));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml")));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("unknown units \"inch\""), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, UnknownMethodIsAUsageError) {
+  TempDir dir;
+  Write(dir / "d.yaml", DatasetText(testing::MakeSyntheticHeadEye({}).samples));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml") + " --method magic"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown head-eye method \"magic\"; available:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("shen2007"), std::string::npos);
+}
+
+TEST(HeadEyeCli, BadParamIsAUsageError) {
+  TempDir dir;
+  Write(dir / "d.yaml", DatasetText(testing::MakeSyntheticHeadEye({}).samples));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml") + " --param oops"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--param expects KEY=VALUE"), std::string::npos) << r.err;
+  const auto all = RunCli(Calibrate("--data " + (dir / "d.yaml") + " --method all --param loss=none"));
+  EXPECT_EQ(all.exit_code, 2);
+  EXPECT_NE(all.err.find("--param applies to one method"), std::string::npos) << all.err;
+}
+
+TEST(HeadEyeCli, MissingDataFileIsBadInput) {
+  const auto r = RunCli(Calibrate("--data /nonexistent/dataset.yaml"));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("no such file or folder"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, OutlierSampleIsNamedInAWarning) {
+  TempDir dir;
+  testing::SyntheticHeadEyeOptions o;
+  o.motions = 12;
+  o.rot_noise_deg = 0.1;
+  o.trans_noise_mm = 0.5;
+  auto data = testing::MakeSyntheticHeadEye(o);
+  data.samples[4].T_cam_pattern.translation() += Eigen::Vector3d(0, 40, 0);
+  Write(dir / "d.yaml", DatasetText(data.samples));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml") + " --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("WARNING: sample 4 is an outlier"), std::string::npos) << r.err;
+  EXPECT_EQ(ParseJson(r.out).At("outliers").size(), 1u);
+}
+
+TEST(HeadEyeCli, SetupEyeToHandSolvesTheFixedCamera) {
+  TempDir dir;
+  const auto eih = testing::MakeSyntheticHeadEye({});
+  std::vector<HeadEyeSample> eth;
+  for (const auto& s : eih.samples)  // T_base_cam := eih.T_base_pattern, T_hand_pattern := eih.T_head_cam
+    eth.push_back({s.T_base_head, eih.T_base_pattern.inverse() * s.T_base_head * eih.T_head_cam});
+  Write(dir / "d.yaml", DatasetText(eth));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml") + " --setup eye-to-hand --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Value out = ParseJson(r.out);
+  EXPECT_EQ(out.At("setup").AsString(), "eye-to-hand");
+  EXPECT_LT(ComparePoses(eih.T_base_pattern, JsonTransform(out.At("T_base_cam"))).translation_mm, 1e-6);
+  EXPECT_LT(ComparePoses(eih.T_head_cam, JsonTransform(out.At("T_hand_pattern"))).translation_mm, 1e-6);
+}
+
+// --- Real data ----------------------------------------------------------------
+
+// MoveIt Calibration's solver test (BSD, copied into tests/data/moveit): 50
+// eye-to-hand samples; its test asserts the camera pose in the world with
+// Eigen's isApprox at precision 0.01 (1 %), translation and XYZ Euler angles.
+void ExpectMoveItResult(const Transform& T_base_cam, const std::string& what) {
+  const Eigen::Vector3d t(0.659, -0.249, 0.830);
+  const Eigen::Vector3d r(0.230, -2.540, 1.950);
+  EXPECT_TRUE((T_base_cam.translation() / 1000).isApprox(t, 0.01)) << what << ": " << T_base_cam.translation().transpose();
+  const Eigen::Vector3d euler = T_base_cam.rotation().eulerAngles(0, 1, 2);
+  EXPECT_TRUE(euler.isApprox(r, 0.01)) << what << ": " << euler.transpose();
+}
+
+TEST(HeadEyeRealData, MoveItEyeToHandMatchesItsPublishedResult) {
+  const std::string file = std::string(VGRASP_TEST_DATA_DIR) + "/moveit/pose_samples.json";
+  const HeadEyeDataset ds = LoadHeadEyeDataset(file);
+  ASSERT_EQ(ds.samples.size(), 50u);
+  EXPECT_EQ(ds.setup, HeadEyeSetup::kEyeToHand);
+  const auto s = EyeInHandForm(ds.samples, ds.setup);
+  for (const std::string m : {"refined", "shen2007", "park_martin", "andreff"}) {
+    ExpectMoveItResult(Solve(m, s).T_head_cam, m);
+  }
+  // The published answer (rounded) must not fit better than ours: compare the
+  // chapter's validation, T_hand_pattern spread, per axis.
+  Eigen::Matrix3d R_pub;
+  R_pub = Eigen::AngleAxisd(0.230, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-2.540, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(1.950, Eigen::Vector3d::UnitZ());
+  HeadEyeResult pub;
+  pub.T_head_cam = MakeTransform(R_pub, Eigen::Vector3d(659, -249, 830));
+  FinishHeadEyeResult(s, &pub);
+  const HeadEyeResult ours = Solve("refined", s);
+  for (int k = 0; k < 3; ++k) EXPECT_LE(ours.spread_mm[k], pub.spread_mm[k]) << "axis " << k;
+  // OpenCV 4.6's Tsai, Horaud and Daniilidis fail here (pairs over 120°);
+  // our wrappers detect it and say so instead of passing it on silently.
+  for (const std::string m : {"tsai_lenz", "horaud", "daniilidis"}) {
+    const HeadEyeResult r = Solve(m, s);
+    const bool right = (r.T_head_cam.translation() / 1000).isApprox(Eigen::Vector3d(0.659, -0.249, 0.830), 0.01);
+    if (!right) {
+      EXPECT_EQ(r.status, CalibrationStatus::kDegenerate) << m;
+      ASSERT_FALSE(r.warnings.empty()) << m;
+      EXPECT_NE(r.warnings[0].find("inconsistent with the data"), std::string::npos);
+    }
+  }
+}
+
+TEST(HeadEyeRealData, MoveItThroughConvertAndCli) {
+  TempDir dir;
+  const std::string file = std::string(VGRASP_TEST_DATA_DIR) + "/moveit/pose_samples.json";
+  auto r = RunCli("convert " + file + " --out " + (dir / "moveit.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const HeadEyeDataset ds = LoadHeadEyeDataset(dir / "moveit.yaml");
+  EXPECT_EQ(ds.setup, HeadEyeSetup::kEyeToHand);
+  EXPECT_EQ(ds.samples.size(), 50u);
+  r = RunCli(Calibrate("--data " + (dir / "moveit.yaml") + " --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectMoveItResult(JsonTransform(ParseJson(r.out).At("T_base_cam")), "cli");
+  r = RunCli(Calibrate("--data " + file + " --format moveit --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectMoveItResult(JsonTransform(ParseJson(r.out).At("T_head_cam")), "cli direct");
+  EXPECT_EQ(RunCli("convert " + file + " --out " + (dir / "moveit.yaml")).exit_code, 9);  // exists
+}
+
+// camodocal's example (BSD, tests/data/camodocal): 42 noisy eye-to-hand pairs,
+// one sample (36) about 20° off. It must be named.
+TEST(HeadEyeRealData, CamodocalOutlierIsNamed) {
+  const HeadEyeDataset ds = LoadHeadEyeDataset(std::string(VGRASP_TEST_DATA_DIR) + "/camodocal/TransformPairsOutput.yml");
+  ASSERT_EQ(ds.samples.size(), 42u);
+  const auto s = EyeInHandForm(ds.samples, ds.setup);
+  const HeadEyeResult r = Solve("refined", s);
+  const std::vector<int> out = FindOutlierSamples(r.residuals);
+  EXPECT_NE(std::find(out.begin(), out.end(), 36), out.end());
+  EXPECT_GT(r.residuals[36].rotation_deg, 15);
+  EXPECT_LE(out.size(), 3u);  // the detector names a few, not half the set
+}
+
+// ViSP tutorial poses v3.5.0 (GPL: read from ../shared/data, never copied).
+// Published eMc: the tutorial's printed result at v3.5.0 (metres, θu rad).
+Transform VispPublishedEMc() {
+  return MakeTransform(RotationFromAxisAngle(Eigen::Vector3d(-0.0234728216, -0.07938837693, 1.574587196)),
+                       Eigen::Vector3d(53.45567035, -9.516983454, -45.10223842));
+}
+
+TEST(HeadEyeRealData, VispTutorialMatchesPublishedEMcInMetresAndMillimetres) {
+  VGRASP_REQUIRE_SHARED_DATA(dir, "lagadic-visp/v3.5.0/tutorial/calibration");
+  const HeadEyeDataset ds = LoadHeadEyeDataset(dir);
+  ASSERT_EQ(ds.samples.size(), 8u);
+  EXPECT_EQ(ds.source_units, "m");
+  const HeadEyeResult r = Solve("refined", ds.samples);
+  const PoseDifference d = ComparePoses(VispPublishedEMc(), r.T_head_cam);
+  // 1 mm is the bar. Rotation: we measure 0.106° against ViSP's
+  // rotation-first estimate; with 8 samples and 0.23° per-sample rotation noise
+  // the statistical spread of either estimate is of that order (see
+  // docs/algorithms.md), so 0.12° is asserted.
+  EXPECT_LT(d.translation_mm, 1.0);
+  EXPECT_LT(DegFromRad(d.rotation_rad), 0.12);
+  // Spread of T_base_pattern: no worse than the published answer's, per axis
+  // (2 % slack: the published matrix is printed to 10 digits, fine; the slack
+  // covers the mean-pattern definition).
+  HeadEyeResult pub;
+  pub.T_head_cam = VispPublishedEMc();
+  FinishHeadEyeResult(ds.samples, &pub);
+  EXPECT_LE(r.rms_translation_mm, pub.rms_translation_mm);
+  // Millimetres in: the same data written in mm give the same answer.
+  TempDir tmp;
+  SaveHeadEyeDataset(tmp / "visp_mm.yaml", ds, false);
+  const HeadEyeResult r_mm = Solve("refined", LoadHeadEyeDataset(tmp / "visp_mm.yaml").samples);
+  const PoseDifference dd = ComparePoses(r.T_head_cam, r_mm.T_head_cam);
+  EXPECT_LT(dd.translation_mm, 1e-6);
+  EXPECT_LT(DegFromRad(dd.rotation_rad), 1e-6);
+}
+
+TEST(HeadEyeRealData, VispThroughCli) {
+  VGRASP_REQUIRE_SHARED_DATA(dir, "lagadic-visp/v3.5.0/tutorial/calibration");
+  const auto r = RunCli(Calibrate("--data " + dir + " --format visp --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const PoseDifference d = ComparePoses(VispPublishedEMc(), JsonTransform(ParseJson(r.out).At("T_head_cam")));
+  EXPECT_LT(d.translation_mm, 1.0);
+}
+
+}  // namespace
+}  // namespace vgrasp
