@@ -132,7 +132,7 @@ int RunCalibrate(const CalibOptions& o, const Context& ctx, bool stereo) {
   problem.model = o.model;
   cv::Size size(0, 0);
   Progress progress("detecting corners", static_cast<int>(left.size()));
-  Value images = Value::List();
+  std::vector<Value> images;  // one entry per image (pair)
   std::vector<size_t> used;  // image index of each view
   for (size_t i = 0; i < left.size(); ++i) {
     PatternView vl, vr;
@@ -143,7 +143,7 @@ int RunCalibrate(const CalibOptions& o, const Context& ctx, bool stereo) {
     iv.Set("left", left[i]);
     if (stereo) iv.Set("right", right[i]);
     iv.Set("found", fl && fr);
-    images.Append(iv);
+    images.push_back(iv);
     if (!(fl && fr)) continue;
     problem.left.push_back(vl);
     if (stereo) problem.right.push_back(vr);
@@ -172,9 +172,8 @@ int RunCalibrate(const CalibOptions& o, const Context& ctx, bool stereo) {
   }
   const size_t nv = used.size();
   for (size_t k = 0; k < nv; ++k) {
-    Value& iv = const_cast<Value&>(images[used[k]]);
-    iv.Set("rms_px_left", r.per_view_rms_px[k]);
-    if (stereo) iv.Set("rms_px_right", r.per_view_rms_px[nv + k]);
+    images[used[k]].Set("rms_px_left", r.per_view_rms_px[k]);
+    if (stereo) images[used[k]].Set("rms_px_right", r.per_view_rms_px[nv + k]);
   }
   Value outliers = Value::List();
   for (int v : r.outlier_views) {
@@ -194,7 +193,9 @@ int RunCalibrate(const CalibOptions& o, const Context& ctx, bool stereo) {
     out.Set("T_right_left", TransformToValue(r.T_right_left));
     out.Set("baseline_mm", r.T_right_left.translation().norm());
   }
-  out.Set("images", images);
+  Value image_list = Value::List();
+  for (auto& iv : images) image_list.Append(iv);
+  out.Set("images", image_list);
   out.Set("outliers", outliers);
   out.Set("iterations", static_cast<int64_t>(r.iterations));
   out.Set("out", o.out);
@@ -210,7 +211,7 @@ int RunCalibrate(const CalibOptions& o, const Context& ctx, bool stereo) {
     std::printf("\n");
   }
   for (const auto& f : outliers.items()) std::printf("  outlier view: %s\n", f.AsString().c_str());
-  for (const auto& iv : images.items())
+  for (const auto& iv : images)
     if (!iv.At("found").AsBool()) std::printf("  pattern not found: %s\n", iv.At("left").AsString().c_str());
   if (stereo) std::printf("  baseline %.3f mm\n", r.T_right_left.translation().norm());
   std::printf("wrote %s\n", o.out.c_str());

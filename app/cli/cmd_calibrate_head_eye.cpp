@@ -9,6 +9,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "head_eye_images.h"
 #include "subcommand.h"
 #include "vgrasp/calib/head_eye_calibrator.h"
 #include "vgrasp/calib/head_eye_dataset.h"
@@ -137,7 +138,10 @@ int RunHeadEye(const HeadEyeCliOptions& opts, const Context& ctx) {
     methods.push_back(opts.method);
   }
 
-  HeadEyeDataset ds = LoadHeadEyeDataset(opts.data, ParseHeadEyeFormat(opts.format));
+  const HeadEyeFormat format = ParseHeadEyeFormat(opts.format);
+  HeadEyeDataset ds = (format == HeadEyeFormat::kAuto || format == HeadEyeFormat::kVisp) && IsVispImageFolder(opts.data)
+                          ? LoadVispImageFolder(opts.data)
+                          : LoadHeadEyeDataset(opts.data, format);
   if (!opts.setup.empty()) ds.setup = ParseHeadEyeSetup(opts.setup);
   const std::vector<HeadEyeSample> samples = EyeInHandForm(ds.samples, ds.setup);
   HeadEyeOptions options;

@@ -5,6 +5,7 @@
 // dataset.yaml (docs/formats.md), in millimetres.
 #include <iostream>
 
+#include "head_eye_images.h"
 #include "subcommand.h"
 #include "vgrasp/calib/head_eye_dataset.h"
 #include "vgrasp/io/yaml.h"
@@ -20,7 +21,10 @@ struct ConvertOptions {
 };
 
 int RunConvert(const ConvertOptions& opts, const Context& ctx) {
-  HeadEyeDataset ds = LoadHeadEyeDataset(opts.input, ParseHeadEyeFormat(opts.format));
+  const HeadEyeFormat format = ParseHeadEyeFormat(opts.format);
+  HeadEyeDataset ds = (format == HeadEyeFormat::kAuto || format == HeadEyeFormat::kVisp) && IsVispImageFolder(opts.input)
+                          ? LoadVispImageFolder(opts.input)
+                          : LoadHeadEyeDataset(opts.input, format);
   if (!opts.setup.empty()) ds.setup = ParseHeadEyeSetup(opts.setup);
   SaveHeadEyeDataset(opts.out, ds, ctx.force);
   if (ctx.json) {

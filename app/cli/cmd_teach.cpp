@@ -26,6 +26,7 @@ struct TeachOptions {
   std::string out;
   int frames = 5;
   double max_time_s = 120;
+  bool verbose = false;
 };
 
 const StageSpec* FindStage(const std::vector<StageSpec>& stages, const std::string& controller) {
@@ -58,7 +59,15 @@ Transform PoseParam(const Value& v) {
 
 int RunTeach(const TeachOptions& opts, const Context& ctx) {
   LoadPlugins(ctx);
-  const Value scenario = LoadScenario(opts.scenario);
+  Value scenario = LoadScenario(opts.scenario);
+  // Teaching needs only the wrist cameras: do not render the head ones.
+  if (scenario.Has("sim") && scenario.At("sim").IsMap()) {
+    Value sim = scenario.At("sim");
+    Value cams = Value::List();
+    for (const char* c : {"wrist_left", "wrist_right"}) cams.Append(Value(c));
+    sim.Set("cameras", cams);
+    scenario.Set("sim", sim);
+  }
   if (!ctx.force && std::ifstream(opts.out).good())
     throw Error(ExitCode::kOutputExists, "output exists (use --force to overwrite)", {opts.out});
   Engine::Setup setup = Engine::Setup::FromScenario(scenario, 1);
@@ -121,13 +130,24 @@ int RunTeach(const TeachOptions& opts, const Context& ctx) {
         Twist tw;
         tw << 2.0 * (goal.translation() - T_base_hand.translation()),
             2.0 * (T_base_hand.linear() * AxisAngleFromRotation(T_base_hand.linear().transpose() * goal.linear()));
-        cmd.arm_q_dot[arm] = model.arms[arm].ResolveTwist(obs.arms[arm].q, tw);
+        cmd.arm_q_dot[arm] = ResolveHandTwist(model.arms[arm], obs.arms[arm].q, tw);
       }
       if (all) break;
     }
     uint32_t flags = 0;
     backend.Apply(safety.Clamp(cmd, obs, dt, &flags));
     backend.Advance(dt);
+    if (opts.verbose && std::fmod(t + 1e-9, 1.0) < dt) {
+      std::cerr << "t " << t << " base err " << p_star.head<2>().norm() << " mm " << yaw << " rad";
+      for (int arm : setup.arms) {
+        const Transform T_base_hand = T_world_base.inverse() * truth_T(std::string("hand_") + kArmNames[arm]);
+        const Transform goal = T_base_valve * PoseParam(target.At("pregrasp").At(kArmNames[arm]));
+        const PoseDifference d = ComparePoses(goal, T_base_hand);
+        std::cerr << " | " << kArmNames[arm] << " " << d.translation_mm << " mm " << DegFromRad(d.rotation_rad)
+                  << " deg q " << obs.arms[arm].q.transpose();
+      }
+      std::cerr << " flags " << flags << "\n";
+    }
   }
   // Hold still and record the features on fresh frames.
   const Value det_params = precise->params.Has("detector_params") ? precise->params.At("detector_params") : Value::Map();
@@ -136,7 +156,9 @@ int RunTeach(const TeachOptions& opts, const Context& ctx) {
   Value taught = Value::Map();
   for (int arm : setup.arms) {
     const std::string cam = std::string("wrist_") + kArmNames[arm];
+    // θ is an axis (mod π): average it as the angle of the mean of (cos 2θ, sin 2θ).
     Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+    double c2 = 0, s2 = 0;
     int n = 0;
     const double t_start = t;
     while (n < opts.frames) {
@@ -151,10 +173,13 @@ int RunTeach(const TeachOptions& opts, const Context& ctx) {
       const Features f = detector->Detect(it->second.image, model.camera(cam));
       if (f.blobs.empty()) continue;
       const Blob& b = f.blobs.front();
-      sum += Eigen::Vector4d(b.centroid.x(), b.centroid.y(), b.area_px, b.angle_rad);
+      sum += Eigen::Vector4d(b.centroid.x(), b.centroid.y(), b.area_px, 0);
+      c2 += std::cos(2 * b.angle_rad);
+      s2 += std::sin(2 * b.angle_rad);
       ++n;
     }
     sum /= n;
+    sum[3] = 0.5 * std::atan2(s2, c2);
     Value fv = Value::Map();
     fv.Set("u", sum[0]);
     fv.Set("v", sum[1]);
@@ -187,6 +212,7 @@ Action SetupTeach(CLI::App& app, Context& ctx) {
   app.add_option("--scenario", opts->scenario, "Scenario file or embedded name (default: valve)");
   app.add_option("--out", opts->out, "Output YAML with f* per arm")->required();
   app.add_option("--frames", opts->frames, "Frames averaged per camera")->check(CLI::PositiveNumber);
+  app.add_flag("-v,--verbose", opts->verbose, "Print the servo errors every simulated second");
   AddJsonFlag(app, ctx);
   AddForceFlag(app, ctx);
   return [opts, &ctx] { return RunTeach(*opts, ctx); };

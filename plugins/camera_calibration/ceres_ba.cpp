@@ -34,6 +34,7 @@ struct Options {
   int min_points = 6;
   double outlier_factor = 3.0;
   double outlier_min_px = 0.5;
+  bool check_gradients = false;
 };
 
 // Left Jacobian of SO(3): Exp(ω + δ) ≈ Exp(J_l(ω) δ) Exp(ω).
@@ -209,6 +210,14 @@ ceres::Solver::Options SolverOptions(const Options& o) {
   s.parameter_tolerance = 1e-14;
   s.num_threads = 1;
   s.logging_type = ceres::SILENT;
+  if (o.check_gradients) {
+    // Compares every analytic Jacobian with Ceres' numeric one at each step.
+    // Ceres compares entry by entry relatively: tiny entries (distortion terms
+    // near the image centre, ~1e-10) then fail on ~1e-13 of numeric noise, so
+    // this is a debugging aid for models without such columns (e.g. pinhole).
+    s.check_gradients = true;
+    s.gradient_check_relative_precision = 1e-4;
+  }
   return s;
 }
 
@@ -276,7 +285,8 @@ class CeresBaCalibrator final : public CameraCalibrator {
         .Integer("min_views", 3, "refuse with fewer usable views (pairs for stereo)")
         .Integer("min_points", 6, "a view needs at least this many corners to be used")
         .Number("outlier_factor", 3.0, "a view is an outlier when its RMS exceeds this times the median")
-        .Number("outlier_min_px", 0.5, "... and exceeds this many pixels");
+        .Number("outlier_min_px", 0.5, "... and exceeds this many pixels")
+        .Bool("check_gradients", false, "debug: verify the analytic Jacobians numerically at every step (slow)");
     return s;
   }
 
@@ -291,6 +301,7 @@ class CeresBaCalibrator final : public CameraCalibrator {
     o_.min_points = static_cast<int>(p.GetInt("min_points", o_.min_points));
     o_.outlier_factor = p.GetDouble("outlier_factor", o_.outlier_factor);
     o_.outlier_min_px = p.GetDouble("outlier_min_px", o_.outlier_min_px);
+    o_.check_gradients = p.GetBool("check_gradients", o_.check_gradients);
     if (o_.loss_scale_px <= 0) p.At("loss_scale_px").Fail("loss_scale_px must be > 0");
     if (o_.min_views < 1) p.At("min_views").Fail("min_views must be >= 1");
     if (o_.min_points < 4) p.At("min_points").Fail("min_points must be >= 4 (a homography needs 4)");

@@ -36,7 +36,7 @@ class Refined : public HeadEyeCalibrator {
     params_.loss_scale = p.GetDouble("loss_scale", 4.0);
     params_.rounds = static_cast<int>(p.GetInt("rounds", 3));
     params_.max_iterations = static_cast<int>(p.GetInt("max_iterations", 100));
-    params_.per_axis_noise = p.GetBool("per_axis_noise", true);
+    params_.per_axis_noise = p.GetBool("per_axis_noise", false);
     params_.base_frame = p.GetString("residual_frame", "camera") == "base";
     params_.separable = p.GetString("mode", "joint") == "separable";
   }
@@ -46,7 +46,7 @@ class Refined : public HeadEyeCalibrator {
         .Number("loss_scale", 4.0, "robust loss scale, in units of the estimated noise")
         .Integer("rounds", 3, "noise re-estimation rounds")
         .Integer("max_iterations", 100, "Levenberg-Marquardt iterations per round")
-        .Bool("per_axis_noise", true, "estimate the translation noise per axis (else one value)")
+        .Bool("per_axis_noise", false, "estimate the translation noise per axis (default: one value for all axes)")
         .String("mode", "joint", "joint: rotation and translation together; separable: rotations first",
                 {"joint", "separable"})
         .String("residual_frame", "camera", "compare each sample's pattern pose in the camera or in the base",

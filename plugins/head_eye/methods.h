@@ -41,7 +41,7 @@ struct RefinedParams {
   double loss_scale = 4.0;      // in units of the estimated noise (whitened)
   int rounds = 3;               // noise re-estimation rounds
   int max_iterations = 100;
-  bool per_axis_noise = true;
+  bool per_axis_noise = false;
   bool separable = false;       // rotations from rotation residuals first, then translations
   bool base_frame = false;      // residuals on T_base_pattern_i (base axes) instead of T_cam_pattern_i   // translation noise σ per camera axis (else one σ)
 };

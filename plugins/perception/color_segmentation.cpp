@@ -10,6 +10,7 @@ namespace {
 
 struct LabelBox {
   int area = 0, x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+  int64_t sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;  // raw moments (ROI pixels)
   cv::Rect rect() const { return cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1); }
 };
 
@@ -25,6 +26,11 @@ std::vector<LabelBox> Label(const cv::Mat& mask, cv::Mat* labels) {
       if (l == 0) continue;
       LabelBox& b = box[static_cast<size_t>(l)];
       ++b.area;
+      b.sx += u;
+      b.sy += v;
+      b.sxx += int64_t(u) * u;
+      b.sxy += int64_t(u) * v;
+      b.syy += int64_t(v) * v;
       b.x0 = std::min(b.x0, u);
       b.x1 = std::max(b.x1, u);
       b.y0 = std::min(b.y0, v);
@@ -76,18 +82,47 @@ ColorSpec ColorSpec::From(const Value& p) {
   return c;
 }
 
+namespace {
+
+// HSV membership of one BGR pixel, with OpenCV's 8-bit definitions
+// (V = max, S = 255·(max − min)/max) and the hue in degrees [0, 360). Grey
+// pixels are rejected before the hue is computed: that early exit is why this
+// beats cvtColor + inRange on our (mostly unsaturated) scenes.
+struct HsvTest {
+  explicit HsvTest(const ColorSpec& c)
+      : lo(static_cast<float>(c.hue_lo_deg)), hi(static_cast<float>(c.hue_hi_deg)), wrap(c.hue_lo_deg > c.hue_hi_deg),
+        sat_min(c.sat_min), val_min(c.val_min) {}
+  bool operator()(const uint8_t* p) const {
+    const int b = p[0], g = p[1], r = p[2];
+    const int v = std::max(r, std::max(g, b));
+    if (v < val_min || v == 0) return false;
+    const int mn = std::min(r, std::min(g, b));
+    const int d = v - mn;
+    if (d * 255 < sat_min * v) return false;
+    if (d == 0) return false;
+    // hue·d (no division): OpenCV's sector formulas multiplied through by d.
+    int hd;
+    if (v == r) hd = 60 * (g - b);
+    else if (v == g) hd = 120 * d + 60 * (b - r);
+    else hd = 240 * d + 60 * (r - g);
+    if (hd < 0) hd += 360 * d;
+    const float lo_d = lo * d, hi_d = hi * d, h = static_cast<float>(hd);
+    return wrap ? (h >= lo_d || h <= hi_d) : (h >= lo_d && h <= hi_d);
+  }
+  float lo, hi;
+  bool wrap;
+  int sat_min, val_min;
+};
+
+}  // namespace
+
 cv::Mat ColorMask(const cv::Mat& bgr, const ColorSpec& c) {
-  cv::Mat hsv, mask;
-  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);  // H in [0, 180)
-  const int lo = static_cast<int>(std::lround(c.hue_lo_deg / 2));
-  const int hi = static_cast<int>(std::lround(c.hue_hi_deg / 2));
-  if (lo <= hi) {
-    cv::inRange(hsv, cv::Scalar(lo, c.sat_min, c.val_min), cv::Scalar(hi, 255, 255), mask);
-  } else {
-    cv::Mat a, b;
-    cv::inRange(hsv, cv::Scalar(lo, c.sat_min, c.val_min), cv::Scalar(180, 255, 255), a);
-    cv::inRange(hsv, cv::Scalar(0, c.sat_min, c.val_min), cv::Scalar(hi, 255, 255), b);
-    cv::bitwise_or(a, b, mask);
+  const HsvTest test(c);
+  cv::Mat mask(bgr.rows, bgr.cols, CV_8U);
+  for (int v = 0; v < bgr.rows; ++v) {
+    const uint8_t* in = bgr.ptr<uint8_t>(v);
+    uint8_t* out = mask.ptr<uint8_t>(v);
+    for (int u = 0; u < bgr.cols; ++u) out[u] = test(in + 3 * u) ? 255 : 0;
   }
   return mask;
 }
@@ -95,23 +130,27 @@ cv::Mat ColorMask(const cv::Mat& bgr, const ColorSpec& c) {
 cv::Mat ColorScore(const cv::Mat& bgr, const ColorSpec& c) {
   const double h = c.HueCentreDeg() * M_PI / 180;
   // (B, G, R) weights of the chroma direction of hue h.
-  const cv::Matx13f w(static_cast<float>(std::cos(h - 4 * M_PI / 3)),
-                      static_cast<float>(std::cos(h - 2 * M_PI / 3)), static_cast<float>(std::cos(h)));
-  cv::Mat f, out;
-  bgr.convertTo(f, CV_32FC3);  // transform on 8-bit would saturate negatives
-  cv::transform(f, out, w);
+  const float wb = static_cast<float>(std::cos(h - 4 * M_PI / 3)), wg = static_cast<float>(std::cos(h - 2 * M_PI / 3)),
+              wr = static_cast<float>(std::cos(h));
+  cv::Mat out(bgr.rows, bgr.cols, CV_32F);
+  for (int v = 0; v < bgr.rows; ++v) {
+    const uint8_t* in = bgr.ptr<uint8_t>(v);
+    float* o = out.ptr<float>(v);
+    for (int u = 0; u < bgr.cols; ++u) o[u] = wb * in[3 * u] + wg * in[3 * u + 1] + wr * in[3 * u + 2];
+  }
   return out;
 }
 
 std::vector<cv::Rect> CoarseRegions(const cv::Mat& bgr, const ColorSpec& c, int step,
                                     double min_area_px, int pad_px) {
-  cv::Mat small;
-  if (step > 1) {
-    cv::resize(bgr, small, cv::Size(bgr.cols / step, bgr.rows / step), 0, 0, cv::INTER_NEAREST);
-  } else {
-    small = bgr;
+  // Every step-th pixel of every step-th row, tested directly (no resize).
+  const HsvTest test(c);
+  cv::Mat mask(bgr.rows / step, bgr.cols / step, CV_8U);
+  for (int v = 0; v < mask.rows; ++v) {
+    const uint8_t* in = bgr.ptr<uint8_t>(v * step);
+    uint8_t* out = mask.ptr<uint8_t>(v);
+    for (int u = 0; u < mask.cols; ++u) out[u] = test(in + 3 * u * step) ? 255 : 0;
   }
-  cv::Mat mask = ColorMask(small, c);
   cv::Mat labels;
   const std::vector<LabelBox> boxes = Label(mask, &labels);
   std::vector<cv::Rect> rects;
@@ -156,11 +195,13 @@ std::vector<ColorBlob> FineComponents(const cv::Mat& bgr, const cv::Rect& roi, c
     const cv::Rect b = boxes[i].rect();
     ColorBlob comp;
     comp.mask = (labels(b) == static_cast<int>(i));
-    const cv::Moments m = cv::moments(comp.mask, true);
-    comp.area_px = m.m00;
+    const LabelBox& L = boxes[i];
+    const double m00 = L.area, cx = L.sx / m00, cy = L.sy / m00;
+    const double mu20 = L.sxx - cx * L.sx, mu02 = L.syy - cy * L.sy, mu11 = L.sxy - cx * L.sy;
+    comp.area_px = m00;
     comp.bbox = cv::Rect(b.x + roi.x, b.y + roi.y, b.width, b.height);
-    comp.centroid = cv::Point2d(m.m10 / m.m00 + comp.bbox.x, m.m01 / m.m00 + comp.bbox.y);
-    comp.angle_rad = 0.5 * std::atan2(2 * m.mu11, m.mu20 - m.mu02);  // eq. 45's θ
+    comp.centroid = cv::Point2d(cx + roi.x, cy + roi.y);
+    comp.angle_rad = 0.5 * std::atan2(2 * mu11, mu20 - mu02);  // eq. 45's θ
     if (comp.angle_rad <= -M_PI / 2) comp.angle_rad += M_PI;
     out.push_back(std::move(comp));
   }

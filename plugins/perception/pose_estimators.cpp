@@ -5,6 +5,7 @@
 // flags, residuals and covariance. No OpenCV or Ceres headers here.
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -71,15 +72,34 @@ bool CheckObservation(const RectangleObservation& obs, bool stereo, PoseEstimate
 
 std::array<Eigen::Vector2d, 4> MatchRightCorners(const RectangleObservation& obs,
                                                  const Transform& T_left_rect) {
+  // The right quad's cyclic shift whose corners, triangulated with the left
+  // ones, reproject best: pure stereo geometry, so a poor monocular estimate
+  // cannot mismatch the corners. T_left_rect only orders the left corners.
   const auto q = PositiveOrder(obs.right_quad->corners);
   const auto model = RectangleCorners(obs.width_mm, obs.height_mm);
+  std::array<Eigen::Vector2d, 4> left;
+  for (int i = 0; i < 4; ++i) {
+    const auto px = obs.left->Project(T_left_rect * model[i]);
+    left[i] = px ? *px : Eigen::Vector2d::Zero();
+  }
+  // Snap the projected left corners to the observed ones (same order).
+  const auto lq = PositiveOrder(obs.left_quad->corners);
+  for (auto& l : left) {
+    int bi = 0;
+    for (int j = 1; j < 4; ++j)
+      if ((lq[j] - l).squaredNorm() < (lq[bi] - l).squaredNorm()) bi = j;
+    l = lq[bi];
+  }
   double best = std::numeric_limits<double>::infinity();
   int bs = 0;
   for (int s = 0; s < 4; ++s) {
     double e = 0;
     for (int i = 0; i < 4; ++i) {
-      const auto px = obs.right->Project(obs.T_right_left * (T_left_rect * model[i]));
-      e += px ? (*px - q[(i + s) % 4]).squaredNorm() : 1e12;
+      const Eigen::Vector2d& r = q[(i + s) % 4];
+      const Eigen::Vector3d P = TriangulateMidpoint(obs.left->Unproject(left[i]), obs.right->Unproject(r), obs.T_right_left);
+      const auto pl = obs.left->Project(P);
+      const auto pr = obs.right->Project(obs.T_right_left * P);
+      e += (pl && pr) ? (*pl - left[i]).squaredNorm() + (*pr - r).squaredNorm() : 1e12;
     }
     if (e < best) best = e, bs = s;
   }
@@ -172,18 +192,48 @@ class ShapeConstraintStereo : public PoseEstimator {
       std::array<Eigen::Vector2d, 4> xn;
       for (int i = 0; i < 4; ++i) xn[i] = obs.right->Unproject(rc[i]).head<2>();
       const ShapeConstraintSolution sr = SolveShapeConstraint(xn, w, h);
+      // Starting points: the fused chapter estimates, each camera's alone, and
+      // the triangulated corners' rigid fit (immune to the monocular tilt flip
+      // that far, noisy views can give). The one that reprojects best is refined;
+      // if the result still fits badly, the others are refined too.
+      std::vector<Transform> inits;
       if (sr.ok) {
         const Transform T_r = obs.T_right_left.inverse() * sr.T_cam_rect;
         const Eigen::Quaterniond qa(rl.T_cam_rect.linear()), qb(T_r.linear());
-        T = MakeTransform(qa.slerp(0.5, qb).toRotationMatrix(),
-                          0.5 * (rl.T_cam_rect.translation() + T_r.translation()));
+        inits.push_back(MakeTransform(qa.slerp(0.5, qb).toRotationMatrix(),
+                                      0.5 * (rl.T_cam_rect.translation() + T_r.translation())));
+        inits.push_back(T_r);
       } else {
         AddFlag(&est, "right_estimate_failed");
       }
+      inits.push_back(rl.T_cam_rect);
+      {
+        const auto model = RectangleCorners(w, h);
+        std::vector<Eigen::Vector3d> M(model.begin(), model.end()), P(4);
+        for (int i = 0; i < 4; ++i)
+          P[i] = TriangulateMidpoint(obs.left->Unproject((*est.left_corners)[i]), obs.right->Unproject(rc[i]),
+                                     obs.T_right_left);
+        const Transform T_tri = FitRigid(M, P);
+        if (T_tri.linear().allFinite() && T_tri.translation().z() > 0) inits.push_back(T_tri);
+      }
+      auto cost = [&](const Transform& Tc) {
+        double c = 0;
+        for (double r : CornerResidualsPx(Tc, w, h, *obs.left, *est.left_corners)) c += std::isfinite(r) ? r * r : 1e12;
+        for (double r : CornerResidualsPx(obs.T_right_left * Tc, w, h, *obs.right, rc)) c += std::isfinite(r) ? r * r : 1e12;
+        return c;
+      };
+      std::sort(inits.begin(), inits.end(), [&](const Transform& a, const Transform& b) { return cost(a) < cost(b); });
+      T = inits.front();
       if (refine_) {
-        const RefineResult rr = RefineStereo(obs, T, *est.left_corners, &*est.right_corners, max_iterations_);
-        if (rr.ok) T = rr.T_left_rect;
-        else AddFlag(&est, "refinement_failed");
+        double best = std::numeric_limits<double>::infinity();
+        for (size_t k = 0; k < inits.size(); ++k) {
+          const RefineResult rr = RefineStereo(obs, inits[k], *est.left_corners, &*est.right_corners, max_iterations_);
+          if (!rr.ok) continue;
+          const double c = cost(rr.T_left_rect);
+          if (c < best) best = c, T = rr.T_left_rect;
+          if (std::sqrt(best / 8) < 1.0) break;  // RMS under 1 px: the global minimum
+        }
+        if (!std::isfinite(best)) AddFlag(&est, "refinement_failed");
       }
     } else {
       AddFlag(&est, "monocular_fallback");

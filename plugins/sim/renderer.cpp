@@ -3,10 +3,12 @@
 #include "renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <limits>
 #include <random>
 
@@ -232,39 +234,54 @@ std::vector<Prep> PrepareScene(const Scene& scene, const Transform& T_world_cam)
 
 // ---------------------------------------------------------------- textures, noise
 
-// Tileable 256x256 value noise in [-1, 1] (fixed, independent of the seed).
-const std::vector<float>& NoiseTexture() {
-  static const std::vector<float> tex = [] {
-    constexpr int N = 256, G = 16;  // lattice every 16 texels
+// Tileable value noise in [-1, 1], 1024 x 1024 texels with 64 texels per lattice
+// cell (so nearest-texel lookup is smooth), two octaves; fixed, independent of the seed.
+constexpr int kNoiseN = 512, kNoisePerCell = 32;
+// Stored as bytes (256 KB, cache-resident): value = (byte - 127.5) / 127.5.
+const std::vector<uint8_t>& NoiseTexture() {
+  static const std::vector<uint8_t> tex = [] {
+    constexpr int G = kNoiseN / kNoisePerCell;  // lattice cells per side
     std::mt19937_64 rng(20070101);
     std::vector<float> lattice(G * G);
     for (auto& v : lattice) v = static_cast<float>((rng() >> 11) * (1.0 / 9007199254740992.0)) * 2 - 1;
-    std::vector<float> t(N * N);
-    for (int y = 0; y < N; ++y)
-      for (int x = 0; x < N; ++x) {
-        const float fx = x / float(N / G), fy = y / float(N / G);
-        const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
-        const float ax = fx - x0, ay = fy - y0;
-        const float sx = ax * ax * (3 - 2 * ax), sy = ay * ay * (3 - 2 * ay);
-        auto L = [&](int i, int j) { return lattice[(j % G) * G + (i % G)]; };
-        const float v = (1 - sy) * ((1 - sx) * L(x0, y0) + sx * L(x0 + 1, y0)) +
-                        sy * ((1 - sx) * L(x0, y0 + 1) + sx * L(x0 + 1, y0 + 1));
-        // Add a finer octave so the floor has texture at close range too.
-        t[y * N + x] = v;
+    auto octave = [&](int x, int y, int per_cell) {
+      const float fx = x / float(per_cell), fy = y / float(per_cell);
+      const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+      const float ax = fx - x0, ay = fy - y0;
+      const float sx = ax * ax * (3 - 2 * ax), sy = ay * ay * (3 - 2 * ay);
+      auto L = [&](int i, int j) { return lattice[(j % G) * G + (i % G)]; };
+      return (1 - sy) * ((1 - sx) * L(x0, y0) + sx * L(x0 + 1, y0)) +
+             sy * ((1 - sx) * L(x0, y0 + 1) + sx * L(x0 + 1, y0 + 1));
+    };
+    std::vector<uint8_t> t(kNoiseN * kNoiseN);
+    for (int y = 0; y < kNoiseN; ++y)
+      for (int x = 0; x < kNoiseN; ++x) {
+        const float v = 0.7f * octave(x, y, kNoisePerCell) +
+                        0.3f * octave((x * 5) % kNoiseN, (y * 5) % kNoiseN, kNoisePerCell);
+        t[y * kNoiseN + x] = static_cast<uint8_t>(std::lround(std::clamp(v, -1.f, 1.f) * 127.5f + 127.5f));
       }
-    std::vector<float> out(N * N);
-    for (int y = 0; y < N; ++y)
-      for (int x = 0; x < N; ++x)
-        out[y * N + x] = 0.7f * t[y * N + x] + 0.3f * t[((y * 5) % N) * N + (x * 5) % N];
-    return out;
+    return t;
   }();
   return tex;
+}
+
+// floor() without a libm call (x86-64 baseline has no SSE4.1 round instruction).
+inline int FastFloor(float x) {
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<float>(i));
+}
+
+inline float NoiseAt(const uint8_t* tex, float u_mm, float v_mm, float cell_mm) {
+  const float scale = kNoisePerCell / cell_mm;
+  const int i = FastFloor(u_mm * scale) & (kNoiseN - 1);
+  const int j = FastFloor(v_mm * scale) & (kNoiseN - 1);
+  return tex[j * kNoiseN + i] * (1.f / 127.5f) - 1.f;
 }
 
 // Standard normal samples (Box–Muller on mt19937_64, whose output is specified).
 const std::vector<float>& GaussianTable() {
   static const std::vector<float> table = [] {
-    constexpr size_t N = 1u << 20;
+    constexpr size_t N = 1u << 21;  // > one 768x576x3 frame
     std::vector<float> t(N);
     std::mt19937_64 rng(0x5EED5EEDull);
     auto uniform = [&] { return ((rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
@@ -303,7 +320,7 @@ inline ShadeResult Shade(const Prep& p, float x, float y, float t, const float* 
     return out;
   }
   const float P[3] = {t * x, t * y, t};
-  float n[3];
+  float n[3] = {0, 0, -1};
   float u = 0, v = 0;  // texture coordinates (mm)
   switch (p.kind) {
     case ShapeKind::kRect:
@@ -319,7 +336,7 @@ inline ShadeResult Shade(const Prep& p, float x, float y, float t, const float* 
       const float Lx = t * Dot3(p.ex, x, y) - p.ex_o, Ly = t * Dot3(p.ey, x, y) - p.ey_o;
       const float Lz = t * Dot3(p.ez, x, y) - p.ez_o;
       for (int k = 0; k < 3; ++k) n[k] = (p.ex[k] * Lx + p.ey[k] * Ly) / p.r;
-      u = std::atan2(Ly, Lx) * p.r;
+      u = p.material->texture == TextureKind::kSolid ? 0.f : std::atan2(Ly, Lx) * p.r;
       v = Lz;
       break;
     }
@@ -339,23 +356,14 @@ inline ShadeResult Shade(const Prep& p, float x, float y, float t, const float* 
   const float* albedo = m.albedo.data();
   float mod = 1.f;
   if (m.texture == TextureKind::kChecker) {
-    const int i = static_cast<int>(std::floor(u / m.cell_mm));
-    const int j = static_cast<int>(std::floor(v / m.cell_mm));
+    const int i = FastFloor(u / m.cell_mm);
+    const int j = FastFloor(v / m.cell_mm);
     if ((i + j) & 1) {
       albedo = m.albedo2.data();
       out.region += 1;
     }
   } else if (m.texture == TextureKind::kNoise) {
-    // Bilinear lookup (16 texels per lattice cell of cell_mm), wrapping.
-    const float scale = 16.f / m.cell_mm;
-    const float fu = u * scale - 0.5f, fv = v * scale - 0.5f;
-    const float iu = std::floor(fu), iv = std::floor(fv);
-    const float au = fu - iu, av = fv - iv;
-    const int i0 = static_cast<int>(iu) & 255, j0 = static_cast<int>(iv) & 255;
-    const int i1 = (i0 + 1) & 255, j1 = (j0 + 1) & 255;
-    const std::vector<float>& T = NoiseTexture();
-    const float n = (1 - av) * ((1 - au) * T[j0 * 256 + i0] + au * T[j0 * 256 + i1]) +
-                    av * ((1 - au) * T[j1 * 256 + i0] + au * T[j1 * 256 + i1]);
+    const float n = NoiseAt(NoiseTexture().data(), u, v, m.cell_mm);
     mod = 1.f + m.noise_amplitude * n;
   }
   for (int k = 0; k < 3; ++k) out.rgb[k] = albedo[k] * mod * shade + m.emission;
@@ -379,16 +387,38 @@ inline float Nearest(const std::vector<Prep>& preps, const std::vector<int>& can
 void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_world_cam,
                   const RenderOptions& opt, std::vector<float>& rgb) {
   const int W = table.width, H = table.height;
+  static const bool stats = std::getenv("VGRASP_SIM_RENDER_STATS") != nullptr;
+  double t_vis = 0, t_shade = 0;
+  // Thread CPU time: the build machine is shared, wall time is not meaningful.
+  auto now = [] {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return std::chrono::duration<double, std::milli>(ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6);
+  };
+  const auto t_start = now();
   const std::vector<Prep> preps = PrepareScene(scene, T_world_cam);
   const Eigen::Vector3d l_cam =
       (T_world_cam.linear().transpose() * scene.light.direction_to_light_in_world).normalized();
   const float light_cam[3] = {static_cast<float>(l_cam.x()), static_cast<float>(l_cam.y()),
                               static_cast<float>(l_cam.z())};
-  rgb.assign(static_cast<size_t>(W) * H * 3, 0.f);
-  std::vector<int> region(static_cast<size_t>(W) * H, kNoRegion);
+  // Every pixel is written below, so buffers are only resized (scratch reused per thread).
+  rgb.resize(static_cast<size_t>(W) * H * 3);
+  thread_local std::vector<int> region;
+  region.resize(static_cast<size_t>(W) * H);
   std::vector<std::vector<int>> tile_cands(static_cast<size_t>(table.tiles_x) * table.tiles_y);
   std::vector<float> depth(RayTable::kTile * RayTable::kTile);
   std::vector<int> who(RayTable::kTile * RayTable::kTile);
+  const uint8_t* noise_tex = NoiseTexture().data();
+  // Planar primitives have one normal: their Lambert factor is per primitive.
+  std::vector<float> flat_shade(preps.size(), 0.f);
+  for (size_t i = 0; i < preps.size(); ++i) {
+    const Prep& p = preps[i];
+    if (p.kind != ShapeKind::kRect && p.kind != ShapeKind::kDisc) continue;
+    // Facing the camera: the normal points to the camera's side (origin).
+    const float sgn = p.ez_o > 0 ? -1.f : 1.f;
+    const float nl = sgn * (p.ez[0] * light_cam[0] + p.ez[1] * light_cam[1] + p.ez[2] * light_cam[2]);
+    flat_shade[i] = static_cast<float>(scene.light.ambient) + static_cast<float>(scene.light.diffuse) * std::max(0.f, nl);
+  }
 
   for (int ty = 0; ty < table.tiles_y; ++ty) {
     for (int tx = 0; tx < table.tiles_x; ++tx) {
@@ -403,26 +433,73 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
       const int u0 = tx * RayTable::kTile, v0 = ty * RayTable::kTile;
       const int u1 = std::min(W, u0 + RayTable::kTile), v1 = std::min(H, v0 + RayTable::kTile);
       const int tw = u1 - u0;
+      const auto t_b = stats ? now() : decltype(now())();
       // Visibility: nearest primitive per pixel centre, one primitive at a time
       // over the tile's pixels (a tight loop the compiler can vectorise).
       std::fill(depth.begin(), depth.end(), kInf);
       std::fill(who.begin(), who.end(), -1);
       for (int c : cand) {
         const Prep& p = preps[c];
+        // Local copies: no aliasing with the buffers, so the rect loop vectorises.
+        const float ex0 = p.ex[0], ex1 = p.ex[1], ex2 = p.ex[2];
+        const float ey0 = p.ey[0], ey1 = p.ey[1], ey2 = p.ey[2];
+        const float ez0 = p.ez[0], ez1 = p.ez[1], ez2 = p.ez[2];
+        const float ex_o = p.ex_o, ey_o = p.ey_o, ez_o = p.ez_o, hx = p.hx, hy = p.hy;
         for (int v = v0; v < v1; ++v) {
-          const float* rx = &table.cx[static_cast<size_t>(v) * W + u0];
-          const float* ry = &table.cy[static_cast<size_t>(v) * W + u0];
-          float* d = &depth[(v - v0) * RayTable::kTile];
-          int* w = &who[(v - v0) * RayTable::kTile];
+          const float* __restrict rx = &table.cx[static_cast<size_t>(v) * W + u0];
+          const float* __restrict ry = &table.cy[static_cast<size_t>(v) * W + u0];
+          float* __restrict d = &depth[(v - v0) * RayTable::kTile];
+          int* __restrict w = &who[(v - v0) * RayTable::kTile];
           switch (p.kind) {
             case ShapeKind::kRect:
               for (int i = 0; i < tw; ++i) {
-                const float t = HitRect(p, rx[i], ry[i]);
+                const float x = rx[i], y = ry[i];
+                const float t = ez_o / (ez0 * x + ez1 * y + ez2);
+                const float su = t * (ex0 * x + ex1 * y + ex2) - ex_o;
+                const float sv = t * (ey0 * x + ey1 * y + ey2) - ey_o;
+                const bool closer = (t > kNear) & (std::fabs(su) <= hx) & (std::fabs(sv) <= hy) & (t < d[i]);
+                d[i] = closer ? t : d[i];
+                w[i] = closer ? c : w[i];
+              }
+              break;
+            case ShapeKind::kDisc: {
+              const float r2 = p.r * p.r;
+              for (int i = 0; i < tw; ++i) {
+                const float x = rx[i], y = ry[i];
+                const float t = ez_o / (ez0 * x + ez1 * y + ez2);
+                const float su = t * (ex0 * x + ex1 * y + ex2) - ex_o;
+                const float sv = t * (ey0 * x + ey1 * y + ey2) - ey_o;
+                const bool closer = (t > kNear) & (su * su + sv * sv <= r2) & (t < d[i]);
+                d[i] = closer ? t : d[i];
+                w[i] = closer ? c : w[i];
+              }
+              break;
+            }
+            case ShapeKind::kCylinder: {
+              // Branch-free form of HitCylinder (both roots, selects), so it vectorises.
+              const float Ox = -ex_o, Oy = -ey_o, Oz = -ez_o, r2 = p.r * p.r, len = p.len;
+              const float C = Ox * Ox + Oy * Oy - r2;
+              for (int i = 0; i < tw; ++i) {
+                const float x = rx[i], y = ry[i];
+                const float Dx = ex0 * x + ex1 * y + ex2, Dy = ey0 * x + ey1 * y + ey2;
+                const float Dz = ez0 * x + ez1 * y + ez2;
+                const float A = Dx * Dx + Dy * Dy;
+                const float B = 2 * (Ox * Dx + Oy * Dy);
+                const float disc = B * B - 4 * A * C;
+                const bool ok = (disc >= 0) & (A > 1e-12f);
+                const float sq = std::sqrt(ok ? disc : 0.f);
+                const float inv2a = 0.5f / (ok ? A : 1.f);
+                const float t1 = (-B - sq) * inv2a, t2 = (-B + sq) * inv2a;
+                const float h1 = Oz + t1 * Dz, h2 = Oz + t2 * Dz;
+                const bool v1 = ok & (t1 > kNear) & (h1 >= 0) & (h1 <= len);
+                const bool v2 = ok & (t2 > kNear) & (h2 >= 0) & (h2 <= len);
+                const float t = v1 ? t1 : (v2 ? t2 : kInf);
                 const bool closer = t < d[i];
                 d[i] = closer ? t : d[i];
                 w[i] = closer ? c : w[i];
               }
               break;
+            }
             default:
               for (int i = 0; i < tw; ++i) {
                 const float t = Hit(p, rx[i], ry[i]);
@@ -431,29 +508,77 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
           }
         }
       }
+      const auto t_a = stats ? now() : decltype(now())();
+      // Shading, one primitive at a time: planar primitives take a fast path
+      // (constant Lambert factor; texture only where the material has one).
       for (int v = v0; v < v1; ++v) {
         for (int u = u0; u < u1; ++u) {
-          const size_t pix = static_cast<size_t>(v) * W + u;
           const int k = (v - v0) * RayTable::kTile + (u - u0);
-          const int c = who[k];
-          ShadeResult s;
-          if (c < 0) {
-            s.rgb[0] = scene.background[0], s.rgb[1] = scene.background[1], s.rgb[2] = scene.background[2];
-            s.region = kNoRegion;
-          } else {
-            s = Shade(preps[c], table.cx[pix], table.cy[pix], depth[k], light_cam, scene.light,
-                      scene.background);
-          }
-          rgb[pix * 3 + 0] = s.rgb[0];
-          rgb[pix * 3 + 1] = s.rgb[1];
-          rgb[pix * 3 + 2] = s.rgb[2];
-          region[pix] = s.region;
+          if (who[k] >= 0) continue;
+          const size_t pix = static_cast<size_t>(v) * W + u;
+          rgb[pix * 3 + 0] = scene.background[2];
+          rgb[pix * 3 + 1] = scene.background[1];
+          rgb[pix * 3 + 2] = scene.background[0];
+          region[pix] = kNoRegion;
         }
+      }
+      for (int c : cand) {
+        const Prep& p = preps[c];
+        const Material& m = *p.material;
+        const bool planar = p.kind == ShapeKind::kRect || p.kind == ShapeKind::kDisc;
+        const float fs = flat_shade[c];
+        const float c1[3] = {m.albedo[2] * fs + m.emission, m.albedo[1] * fs + m.emission, m.albedo[0] * fs + m.emission};
+        const float c2[3] = {m.albedo2[2] * fs + m.emission, m.albedo2[1] * fs + m.emission, m.albedo2[0] * fs + m.emission};
+        const float off_u = p.kind == ShapeKind::kRect ? p.hx : 0.f, off_v = p.kind == ShapeKind::kRect ? p.hy : 0.f;
+        for (int v = v0; v < v1; ++v) {
+          for (int u = u0; u < u1; ++u) {
+            const int k = (v - v0) * RayTable::kTile + (u - u0);
+            if (who[k] != c) continue;
+            const size_t pix = static_cast<size_t>(v) * W + u;
+            float* out = &rgb[pix * 3];
+            if (!planar) {
+              const ShadeResult sr = Shade(p, table.cx[pix], table.cy[pix], depth[k], light_cam, scene.light,
+                                           scene.background);
+              out[0] = sr.rgb[2], out[1] = sr.rgb[1], out[2] = sr.rgb[0];
+              region[pix] = sr.region;
+              continue;
+            }
+            if (m.texture == TextureKind::kSolid) {
+              out[0] = c1[0], out[1] = c1[1], out[2] = c1[2];
+              region[pix] = p.index * 2;
+              continue;
+            }
+            const float x = table.cx[pix], y = table.cy[pix], t = depth[k];
+            const float su = t * Dot3(p.ex, x, y) - p.ex_o + off_u;
+            const float sv = t * Dot3(p.ey, x, y) - p.ey_o + off_v;
+            if (m.texture == TextureKind::kChecker) {
+              const int i = FastFloor(su / m.cell_mm);
+              const int j = FastFloor(sv / m.cell_mm);
+              const bool odd = (i + j) & 1;
+              const float* cc = odd ? c2 : c1;
+              out[0] = cc[0], out[1] = cc[1], out[2] = cc[2];
+              region[pix] = p.index * 2 + (odd ? 1 : 0);
+            } else {
+              const float n = NoiseAt(noise_tex, su, sv, m.cell_mm);
+              const float mod = 1.f + m.noise_amplitude * n;
+              out[0] = (c1[0] - m.emission) * mod + m.emission;
+              out[1] = (c1[1] - m.emission) * mod + m.emission;
+              out[2] = (c1[2] - m.emission) * mod + m.emission;
+              region[pix] = p.index * 2;
+            }
+          }
+        }
+      }
+      if (stats) {
+        t_vis += (t_a - t_b).count();
+        t_shade += (now() - t_a).count();
       }
     }
   }
-  static const bool stats = std::getenv("VGRASP_SIM_RENDER_STATS") != nullptr;
+  const auto t_tiles = now();
   if (stats) {
+    std::fprintf(stderr, "render: prep+tiles %.2f ms (visibility %.2f, shading %.2f)\n",
+                 (t_tiles - t_start).count(), t_vis, t_shade);
     size_t total = 0;
     std::vector<int> per_prim(preps.size(), 0);
     for (const auto& c : tile_cands) {
@@ -470,7 +595,8 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
 
   // Edge pixels: region differs from the right or lower neighbour; both get
   // re-rendered with the sub-samples (box filter over the pixel).
-  std::vector<uint8_t> edge(static_cast<size_t>(W) * H, 0);
+  thread_local std::vector<uint8_t> edge;
+  edge.assign(static_cast<size_t>(W) * H, 0);
   for (int v = 0; v < H; ++v) {
     for (int u = 0; u < W; ++u) {
       const size_t p = static_cast<size_t>(v) * W + u;
@@ -500,10 +626,16 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
         }
         acc[0] += s.rgb[0], acc[1] += s.rgb[1], acc[2] += s.rgb[2];
       }
-      rgb[p * 3 + 0] = acc[0] * inv;
+      rgb[p * 3 + 0] = acc[2] * inv;  // buffer is BGR
       rgb[p * 3 + 1] = acc[1] * inv;
-      rgb[p * 3 + 2] = acc[2] * inv;
+      rgb[p * 3 + 2] = acc[0] * inv;
     }
+  }
+  if (stats) {
+    size_t edges = 0;
+    for (uint8_t e : edge) edges += e;
+    std::fprintf(stderr, "render: anti-aliasing %.2f ms for %zu edge pixels\n",
+                 (now() - t_tiles).count(), edges);
   }
 }
 
@@ -579,7 +711,7 @@ Image Render(const Scene& scene, const RayTable& table, const Transform& T_world
              const RenderOptions& opt, const Transform* T_world_cam_end) {
   VGRASP_CHECK(!table.empty());
   const int W = table.width, H = table.height;
-  std::vector<float> rgb;
+  thread_local std::vector<float> rgb;  // reused: no page faults per frame
   const int steps = (T_world_cam_end && opt.blur_steps > 1) ? opt.blur_steps : 1;
   if (steps == 1) {
     RenderLinear(scene, table, T_world_cam, opt, rgb);
@@ -592,7 +724,7 @@ Image Render(const Scene& scene, const RayTable& table, const Transform& T_world
       T.linear() = q0.slerp(a, q1).toRotationMatrix();
       T.translation() = (1 - a) * T_world_cam.translation() + a * T_world_cam_end->translation();
       RenderLinear(scene, table, T, opt, one);
-      if (rgb.empty()) rgb.assign(one.size(), 0.f);
+      if (s == 0) rgb.assign(one.size(), 0.f);
       for (size_t i = 0; i < one.size(); ++i) rgb[i] += one[i] / steps;
     }
   }
@@ -601,24 +733,20 @@ Image Render(const Scene& scene, const RayTable& table, const Transform& T_world
   uint8_t* out = img.data();
   const float gain = static_cast<float>(255.0 * opt.exposure);
   const std::vector<float>& gauss = GaussianTable();
-  const size_t mask = gauss.size() - 1;
-  size_t noise_pos = SplitMix64(opt.seed * 0x9E3779B97F4A7C15ull ^ SplitMix64(opt.frame_index)) & mask;
-  const float sigma = static_cast<float>(opt.noise_sigma);
   const size_t n = static_cast<size_t>(W) * H;
-  for (size_t p = 0; p < n; ++p) {
-    const float r = rgb[p * 3], g = rgb[p * 3 + 1], b = rgb[p * 3 + 2];
-    if (C == 1) {
-      float val = gain * (0.299f * r + 0.587f * g + 0.114f * b);
-      if (sigma > 0) val += sigma * gauss[noise_pos++ & mask];
-      out[p] = static_cast<uint8_t>(std::clamp(val + 0.5f, 0.f, 255.f));
-    } else {
-      // BGR order (vgrasp::Image's convention).
-      const float ch[3] = {b, g, r};
-      for (int k = 0; k < 3; ++k) {
-        float val = gain * ch[k];
-        if (sigma > 0) val += sigma * gauss[noise_pos++ & mask];
-        out[p * 3 + k] = static_cast<uint8_t>(std::clamp(val + 0.5f, 0.f, 255.f));
-      }
+  const size_t samples = n * C;
+  // A contiguous slice of the Gaussian table per frame, chosen by seed and frame.
+  const size_t span = gauss.size() > samples ? gauss.size() - samples : 1;
+  const float* noise = gauss.data() +
+      SplitMix64(opt.seed * 0x9E3779B97F4A7C15ull ^ SplitMix64(opt.frame_index)) % span;
+  const float sigma = opt.noise_sigma > 0 ? static_cast<float>(opt.noise_sigma) : 0.f;
+  if (C == 3) {
+    for (size_t i = 0; i < samples; ++i)
+      out[i] = static_cast<uint8_t>(std::min(255.f, std::max(0.f, gain * rgb[i] + sigma * noise[i] + 0.5f)));
+  } else {
+    for (size_t p = 0; p < n; ++p) {
+      const float val = gain * (0.114f * rgb[p * 3] + 0.587f * rgb[p * 3 + 1] + 0.299f * rgb[p * 3 + 2]);
+      out[p] = static_cast<uint8_t>(std::min(255.f, std::max(0.f, val + sigma * noise[p] + 0.5f)));
     }
   }
   return img;

@@ -180,11 +180,12 @@ task:
   target:
     mark_size_mm: [100, 100]
     # Pre-grasp hand poses: fingertips on the handle axis 115 mm from the wheel
-    # face (69 mm in front of the mark), hand z into the valve. The grasp stage
-    # then advances along hand z until the palm touches the handle's end.
+    # face (69 mm in front of the mark), hand z into the valve, rolled 90 deg
+    # (fingers close horizontally; the wrist camera looks from above). The grasp
+    # stage then advances along hand z until the palm touches the handle's end.
     pregrasp:
-      left: {p_mm: [-150, 0, -69], rpy_deg: [0, 0, 0]}
-      right: {p_mm: [150, 0, -69], rpy_deg: [0, 0, 0]}
+      left: {p_mm: [-150, 0, -69], rpy_deg: [0, 0, 90]}
+      right: {p_mm: [150, 0, -69], rpy_deg: [0, 0, 90]}
   stages:
     - name: search
       controller: search

@@ -8,6 +8,7 @@
 #include "camera_test_util.h"
 #include "opencv_stereo_data.h"
 #include "test_util.h"
+#include "vgrasp/camera/camera_io.h"
 #include "vgrasp/camera/rig_file.h"
 #include "vgrasp/io/yaml.h"
 #include "vgrasp/math/rotation.h"
@@ -129,6 +130,28 @@ TEST(CeresBa, MonoOpenCvModelAndOutlierView) {
   EXPECT_NEAR(e[4], t[4], 0.02);
 }
 
+// Ceres compares our analytic Jacobians of the pattern pose, T_right_left and
+// the camera parameters with its numeric ones at every iterate and fails the
+// solve if they disagree by 1e-4 relative. Run on the pinhole model: Ceres
+// compares entry by entry, and the distortion columns near the image centre
+// (~1e-10) differ from numeric ones by ~1e-13 of pure noise; the models' own
+// parameter Jacobians are checked with scaled stencils in test_camera_models.
+TEST(CeresBa, AnalyticJacobiansPassCeresGradientCheck) {
+  testing::LoadTestPlugins();
+  Value p = Value::Map();
+  p.Set("check_gradients", true);
+  p.Set("max_iterations", 5);
+  Value k = Value::Map();
+  k.Set("fx", 700.0);
+  k.Set("fy", 702.0);
+  k.Set("cx", 380.0);
+  k.Set("cy", 290.0);
+  auto cam = testing::MakeCamera("pinhole", k);
+  const StereoRig rig(cam->Clone(), cam->Clone(), LoadStereoRig().T_right_left());
+  const auto r = MakeCalibrator(p)->Calibrate(Synthetic(rig, 4, 0.3, true));
+  EXPECT_TRUE(r.ok) << r.message;
+}
+
 TEST(CeresBa, RefusesTooFewViewsOrPoints) {
   testing::LoadTestPlugins();
   const StereoRig rig = LoadStereoRig();
@@ -187,6 +210,21 @@ TEST(CalibrateCli, RealStereoSetWritesALoadableRig) {
   const StereoRig rig = LoadStereoRig(tmp / "rig.yaml");
   EXPECT_EQ(rig.left().model_name(), "radial2");
   EXPECT_EQ(rig.left().width(), 640);
+}
+
+TEST(CalibrateCli, MonoCameraFileImports) {
+  testing::LoadTestPlugins();
+  const std::string d = testing::kOpenCvDataDir;
+  if (!std::filesystem::exists(d + "/left01.jpg")) GTEST_SKIP() << "opencv-doc images absent";
+  testing::TempDir tmp;
+  const auto r = testing::RunCli("calibrate camera --images '" + d + "/left[0-9]*.jpg' --pattern chessboard:9x6:25 "
+                                 "--model opencv --json --out " + (tmp / "cam.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Value out = ParseJson(r.out);
+  EXPECT_LT(out.At("rms_px").AsDouble(), 0.5);
+  const auto cam = ImportCamera(tmp / "cam.yaml");
+  EXPECT_EQ(cam->model_name(), "opencv");
+  EXPECT_DOUBLE_EQ(cam->params()[0], out.At("left").At("fx").AsDouble());
 }
 
 TEST(CalibrateCli, RefusalsAreClear) {

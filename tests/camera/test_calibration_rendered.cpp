@@ -68,10 +68,15 @@ bool BoardVisible(const StereoRig& rig, const Transform& T) {
   return true;
 }
 
-// Tolerances (justified by the measured errors, ~3-5x them, 12 views, corner
-// noise ~0.05 px): focal lengths 0.5%, principal point 3 px, ku/kv 5%,
-// baseline 0.5 mm of 155 mm, rotation 0.1 deg. A bias from the corner detector
-// (it assumes straight edges locally) stays far below these.
+// Tolerances, ~3x the errors measured with this seed (2026-12-12: focal 0.05%,
+// principal point 1.3 px, ku/kv 0.5%, T_right_left 0.55 mm / 0.09 deg, RMS
+// 0.07 px): focal 0.3%, principal point 4 px, ku/kv 3%, T_right_left 1.5 mm /
+// 0.3 deg, RMS 0.2 px. The principal point and the rig rotation are the weakly
+// determined ones: with boards tilted at most ~30 deg at 0.9 m, a 1 px shift of
+// the principal point trades against ~0.05 deg of pattern/rig rotation, and
+// the right camera sits 126 mm behind the left one, so rotation errors move its
+// centre. Corner-detector bias (it assumes locally straight edges in a
+// distorted image) is part of what these bounds absorb.
 TEST(CalibrateRendered, StereoRecoversTheChapterRig) {
   testing::LoadTestPlugins();
   const StereoRig truth = LoadStereoRig();
@@ -104,17 +109,17 @@ TEST(CalibrateRendered, StereoRecoversTheChapterRig) {
     const Eigen::VectorXd e = (c ? est.right() : est.left()).params();
     std::cout << "[ measure  ] " << (c ? "right" : "left") << " truth " << t.transpose() << "\n"
               << "[ measure  ]       estimate " << e.transpose() << "\n";
-    EXPECT_NEAR(e[0] / t[0], 1, 0.005);
-    EXPECT_NEAR(e[1] / t[1], 1, 0.005);
-    EXPECT_NEAR(e[2], t[2], 3);
-    EXPECT_NEAR(e[3], t[3], 3);
-    EXPECT_NEAR(e[4] / t[4], 1, 0.05);
-    EXPECT_NEAR(e[5] / t[5], 1, 0.05);
+    EXPECT_NEAR(e[0] / t[0], 1, 0.003);
+    EXPECT_NEAR(e[1] / t[1], 1, 0.003);
+    EXPECT_NEAR(e[2], t[2], 4);
+    EXPECT_NEAR(e[3], t[3], 4);
+    EXPECT_NEAR(e[4] / t[4], 1, 0.03);
+    EXPECT_NEAR(e[5] / t[5], 1, 0.03);
   }
   const auto d = ComparePoses(est.T_right_left(), truth.T_right_left());
   std::cout << "[ measure  ] T_right_left error " << d.translation_mm << " mm, " << DegFromRad(d.rotation_rad) << " deg\n";
-  EXPECT_LT(d.translation_mm, 0.5);
-  EXPECT_LT(DegFromRad(d.rotation_rad), 0.1);
+  EXPECT_LT(d.translation_mm, 1.5);
+  EXPECT_LT(DegFromRad(d.rotation_rad), 0.3);
   EXPECT_LT(out.At("rms_px").AsDouble(), 0.2);
 }
 

@@ -176,7 +176,6 @@ inline cv::Mat RenderMarkScene(const CameraModel& cam, const SceneSpec& spec) {
       for (int c = 0; c < 3; ++c) row[u][c] = cv::saturate_cast<uchar>(spec.background[c] + t);
     }
   }
-  std::mt19937 rng(spec.seed);
   if (spec.clutter) {
     cv::circle(img, {90, 80}, 28, cv::Scalar(40, 170, 40), cv::FILLED, cv::LINE_AA);   // green
     cv::ellipse(img, {690, 480}, {40, 22}, 30, 0, 360, cv::Scalar(190, 90, 40), cv::FILLED, cv::LINE_AA);

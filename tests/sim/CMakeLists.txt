@@ -3,9 +3,12 @@ vgrasp_add_test(sim_dh_chain SOURCES test_dh_chain.cpp)
 vgrasp_add_test(sim_render SOURCES test_render.cpp LINK vgrasp_sim)
 vgrasp_add_test(sim_backend SOURCES test_sim_backend.cpp LINK vgrasp_sim)
 add_dependencies(sim_backend sim)
+vgrasp_add_test(sim_cli_simulate SOURCES test_cli_simulate.cpp LINK ${OpenCV_LIBS})
+add_dependencies(sim_cli_simulate sim)
 if(TARGET camera_models)
   add_dependencies(sim_render camera_models)
   add_dependencies(sim_backend camera_models)
+  add_dependencies(sim_cli_simulate camera_models)
 endif()
 
 # The render benchmark (tests/benchmarks/bench_render.cpp) drives the simulator

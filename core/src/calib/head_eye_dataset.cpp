@@ -99,15 +99,8 @@ Transform FromPoseVector(const Value& doc, const std::string& file, int sample, 
 
 HeadEyeDataset ReadVisp(const std::string& dir) {
   // pose_fPe_3.yaml / franka_pose_rPe_3.yaml (robot) and pose_cPo_3.yaml (camera).
-  const std::regex robot_re(R"((.*)[fr]Pe_(\d+)\.yaml)");
-  const std::regex cam_re(R"((.*)cPo_(\d+)\.yaml)");
-  std::map<int, std::string> robot, cam;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    std::smatch m;
-    if (std::regex_match(name, m, robot_re)) robot[std::stoi(m[2])] = e.path().string();
-    else if (std::regex_match(name, m, cam_re)) cam[std::stoi(m[2])] = e.path().string();
-  }
+  const std::map<int, std::string> robot = FindVispPoseFiles(dir, true);
+  const std::map<int, std::string> cam = FindVispPoseFiles(dir, false);
   if (robot.empty() || cam.empty())
     throw Error(ExitCode::kBadInput,
                 "a ViSP data folder needs pose_fPe_N.yaml (or *rPe_N.yaml) and pose_cPo_N.yaml files; found " +
@@ -209,6 +202,25 @@ HeadEyeFormat DetectFormat(const std::string& path) {
 
 }  // namespace
 
+std::map<int, std::string> FindVispPoseFiles(const std::string& dir, bool robot) {
+  const std::regex re(robot ? R"((.*)[fr]Pe_(\d+)\.yaml)" : R"((.*)cPo_(\d+)\.yaml)");
+  std::map<int, std::string> out;
+  if (!fs::is_directory(dir)) return out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    std::smatch m;
+    if (std::regex_match(name, m, re)) out[std::stoi(m[2])] = e.path().string();
+  }
+  return out;
+}
+
+Transform ReadVispPoseVector(const std::string& file) {
+  ProblemList problems;
+  const Transform T = FromPoseVector(LoadYamlFile(file), file, -1, "pose", &problems);
+  problems.ThrowIfAny(ExitCode::kBadInput);
+  return T;
+}
+
 std::string HeadEyeSetupName(HeadEyeSetup s) {
   return s == HeadEyeSetup::kEyeInHand ? "eye-in-hand" : "eye-to-hand";
 }
@@ -244,7 +256,7 @@ Transform CheckedTransform(const Eigen::MatrixXd& M, const std::string& what, in
                            const ErrorContext& where, double scale_to_mm, ProblemList* problems) {
   ErrorContext ctx = where;
   ctx.sample = sample;
-  if (ctx.key.empty() || ctx.key.find(what) == std::string::npos)
+  if (sample >= 0 && (ctx.key.empty() || ctx.key.find(what) == std::string::npos))
     ctx.key = "samples[" + std::to_string(sample) + "]." + what;
   if (!M.allFinite()) {
     problems->Add(what + " holds NaN or Inf", ctx);

@@ -35,6 +35,39 @@ std::string ComponentLabel(const Component& c, const std::string& fallback) {
 
 }  // namespace
 
+Eigen::VectorXd ResolveHandTwist(const DhChain& chain, const Eigen::VectorXd& q, const Twist& twist,
+                                 double rotation_weight_mm, double damping_mm) {
+  Eigen::MatrixXd J = chain.Jacobian(q);
+  Twist xi = twist;
+  J.bottomRows(3) *= rotation_weight_mm;
+  xi.tail<3>() *= rotation_weight_mm;
+  // A joint at (or within 0.03 rad of) a limit and asked to go further is taken
+  // out and the rest re-solved, so the others make up for it instead of the
+  // safety layer freezing it into a stall.
+  const double kNearLimit = 0.03;
+  std::vector<bool> active(q.size(), true);
+  Eigen::VectorXd q_dot = Eigen::VectorXd::Zero(q.size());
+  for (int iter = 0; iter <= q.size(); ++iter) {
+    Eigen::MatrixXd Ja = J;
+    for (int j = 0; j < q.size(); ++j)
+      if (!active[j]) Ja.col(j).setZero();
+    const Matrix6d A = Ja * Ja.transpose() + damping_mm * damping_mm * Matrix6d::Identity();
+    q_dot = Ja.transpose() * A.ldlt().solve(xi);
+    bool changed = false;
+    for (int j = 0; j < q.size(); ++j) {
+      const DhLink& l = chain.links()[j];
+      if (active[j] && ((q[j] >= l.q_max - kNearLimit && q_dot[j] > 0) || (q[j] <= l.q_min + kNearLimit && q_dot[j] < 0))) {
+        active[j] = false;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  for (int j = 0; j < q.size(); ++j)
+    if (!active[j]) q_dot[j] = 0;
+  return q_dot;
+}
+
 Engine::Setup Engine::Setup::FromScenario(const Value& scenario, uint64_t seed) {
   Setup s;
   s.seed = seed;
@@ -193,7 +226,7 @@ Command Engine::Resolve(const ControlIntent& intent, const Observation& obs) con
     c.gripper[i] = intent.gripper[i];
     if (!intent.hand_twist_in_base[i] || model_.arms[i].dof() == 0) continue;
     if (obs.arms[i].q.size() != model_.arms[i].dof()) continue;
-    c.arm_q_dot[i] = model_.arms[i].ResolveTwist(obs.arms[i].q, *intent.hand_twist_in_base[i]);
+    c.arm_q_dot[i] = ResolveHandTwist(model_.arms[i], obs.arms[i].q, *intent.hand_twist_in_base[i]);
   }
   return c;
 }

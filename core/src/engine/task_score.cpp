@@ -1,5 +1,8 @@
 #include "vgrasp/engine/task_score.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "vgrasp/engine/robot_model.h"
 #include "vgrasp/math/rotation.h"
 
@@ -22,11 +25,21 @@ void TaskScorer::ScoreAlignmentNow() {
   for (int i = 0; i < 2; ++i) {
     const std::string arm = kArmNames[i];
     auto hand = truth->T_world.find("hand_" + arm);
-    auto grasp = truth->T_world.find("grasp_" + arm);
-    if (hand == truth->T_world.end() || grasp == truth->T_world.end()) continue;
-    const PoseDifference d = ComparePoses(grasp->second, hand->second);
-    score_.alignment_error_mm[i] = d.translation_mm;
-    score_.alignment_error_deg[i] = DegFromRad(d.rotation_rad);
+    if (hand == truth->T_world.end()) continue;
+    std::optional<double> best_mm, best_deg;
+    for (int j = 0; j < 8; ++j) {
+      auto handle = truth->T_world.find("handle_" + std::to_string(j));
+      if (handle == truth->T_world.end()) continue;
+      const Eigen::Vector3d p = handle->second.inverse() * hand->second.translation();
+      const double radial = p.head<2>().norm();
+      const double c = -hand->second.linear().col(2).dot(handle->second.linear().col(2));
+      if (!best_mm || radial < *best_mm) {
+        best_mm = radial;
+        best_deg = DegFromRad(std::acos(std::clamp(c, -1.0, 1.0)));
+      }
+    }
+    score_.alignment_error_mm[i] = best_mm;
+    score_.alignment_error_deg[i] = best_deg;
   }
 }
 

@@ -14,6 +14,7 @@
 //   SaveHeadEyeDataset("out.yaml", ds, /*overwrite=*/false);
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,13 @@ struct HeadEyeDataset {
 HeadEyeDataset LoadHeadEyeDataset(const std::string& path, HeadEyeFormat format = HeadEyeFormat::kAuto);
 // Our format from an already parsed document (`source` names it in errors).
 HeadEyeDataset HeadEyeDatasetFromValue(const Value& doc, const std::string& source);
+
+// ViSP pose-vector files in a folder, index N → path: the robot's
+// (`*fPe_N.yaml` / `*rPe_N.yaml`) or the camera's (`*cPo_N.yaml`).
+std::map<int, std::string> FindVispPoseFiles(const std::string& dir, bool robot);
+// One vpPoseVector file ([tx ty tz θux θuy θuz], m and rad) as a transform in mm.
+// Errors name the file (kConfig for shape, kBadInput for NaN/Inf).
+Transform ReadVispPoseVector(const std::string& file);
 
 // Our format: `units: mm`, optional `setup`, `samples` with 4x4 rows (mm).
 Value HeadEyeDatasetToValue(const HeadEyeDataset& ds);

@@ -6,6 +6,10 @@
 // "Ideal" pixels are the undistorted pinhole pixels of the same intrinsics
 // (the chapter's u'', v''); "normalised" coordinates are (x/z, y/z).
 //
+// Models (plugin camera_models): radial2 (the chapter's eq. 5–6), opencv,
+// pinhole; parameters and formats in docs/formats.md, "Cameras and rigs". Every
+// model's parameters include the required integers `width` and `height`.
+//
 //   auto cam = Registry::Default().Create<CameraModel>("radial2", params);
 //   std::optional<Eigen::Vector2d> px = cam->Project({10, 20, 900});
 //   Eigen::Vector3d ray = cam->Unproject(*px);   // (x/z, y/z, 1)
@@ -59,7 +63,8 @@ class CameraModel : public Component {
   virtual void set_params(const Eigen::VectorXd& p) = 0;
   int num_params() const { return static_cast<int>(param_names().size()); }
 
-  // The camera map of a rig file: {model: ..., <param>: ...}.
+  // The camera map of a rig file: {model: ..., <param>: ...}, without the image
+  // size (a rig file gives it once in image_size; see camera/rig_file.h).
   virtual Value ToValue() const = 0;
   virtual std::unique_ptr<CameraModel> Clone() const = 0;
 

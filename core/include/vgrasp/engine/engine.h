@@ -32,6 +32,13 @@
 
 namespace vgrasp {
 
+// Joint velocities for a hand twist [v (mm/s); ω (rad/s)] in the chain's root
+// (base), by damped least squares on the believed Jacobian with the rotation rows
+// weighted by `rotation_weight_mm` (so a radian counts like that many mm and
+// rotations are not damped away next to translations) and damping `damping_mm`.
+Eigen::VectorXd ResolveHandTwist(const DhChain& chain, const Eigen::VectorXd& q, const Twist& twist,
+                                 double rotation_weight_mm = 400, double damping_mm = 8);
+
 enum class EngineState { kIdle, kRunning, kPaused, kSucceeded, kFailed, kAborted };
 const char* EngineStateName(EngineState s);
 

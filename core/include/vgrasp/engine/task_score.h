@@ -4,8 +4,13 @@
 // alignment per hand) and when the task finishes (valve angle). Nothing in the
 // pipeline sees what it reads. With a backend without truth, every score stays unset.
 //
-// Truth keys used: T_world "hand_<arm>" and "grasp_<arm>" (the pose the hand should
-// have to grasp that handle), scalar "valve_angle_rad".
+// Alignment error of a hand, against the nearest handle (truth frames
+// "handle_<j>": origin at the handle's root, z along the handle axis out of the
+// valve): mm = distance of the hand origin (between the fingertips) from the
+// handle axis; deg = angle between the hand's approach axis z and −z of the
+// handle. These are the two quantities a grasp of the handle depends on (the
+// position along the handle is set by the force-guided advance). Scalar
+// "valve_angle_rad" gives the valve angle.
 #pragma once
 
 #include <array>

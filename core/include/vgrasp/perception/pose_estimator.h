@@ -1,7 +1,25 @@
 // vgrasp::PoseEstimator — the `pose_estimator` component kind: a rectangle's
 // vertices in one or two cameras → T_cam_rect (pose of the rectangle in the
 // LEFT/only camera; mm). Rectangle frame: origin at the centre, x along the
-// width, y along the height, z = x × y pointing away from the camera.
+// width, y along the height, z = x × y pointing away from the camera; corner
+// order and the symmetric-ambiguity rule: vgrasp/perception/rectangle_pose.h.
+//
+//   auto est = Registry::Default().Create<PoseEstimator>("shape_constraint_stereo");
+//   RectangleObservation obs;  obs.width_mm = 100;  obs.height_mm = 100;
+//   obs.left = &rig.left();  obs.right = &rig.right();  obs.T_right_left = rig.T_right_left();
+//   obs.left_quad = left_features.quads[0];  obs.right_quad = right_features.quads[0];
+//   PoseEstimate e = est->Estimate(obs);       // e.ok, e.T_cam_rect, e.flags
+//
+// Components (plugins/perception): shape_constraint (chapter §4.2, one camera),
+// shape_constraint_stereo (default; both cameras, refined), stereo_triangulation
+// (chapter baseline), ippe (OpenCV). Flags an estimate may carry:
+//   near_fronto_parallel   the mark's normal is within fronto_parallel_deg of the line of sight
+//   symmetry_ambiguous     the symmetric equivalent chosen is within symmetry_margin_deg of another
+//   side_assignment_uncertain  (W ≠ H) the other width/height assignment fits almost as well
+//   occluded_corner        a detector quad had one corner inferred from its sides
+//   monocular_fallback     stereo estimator answered from the left camera only
+//   ambiguous              (ippe) the second planar solution fits within ambiguity_px
+//   right_estimate_failed, refinement_failed  a stage of the stereo estimator was skipped
 #pragma once
 
 #include <Eigen/Core>

@@ -1,0 +1,287 @@
+// vgrasp trials --scenario S --n N --seed S [--jobs J] [--json]: randomized runs
+// of the task. Each trial perturbs a copy of the scenario: valve pose, robot start
+// pose, image noise, and (optionally) injected head-eye and kinematic calibration
+// errors in the BELIEVED model; the truth stays the scenario's. Prints a progress
+// bar, the success rate, failures by stage and the error distribution.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include "run_task.h"
+#include "subcommand.h"
+#include "vgrasp/io/yaml.h"
+#include "vgrasp/math/rotation.h"
+
+namespace vgrasp::cli {
+namespace {
+
+struct TrialsOptions {
+  std::string scenario = "valve";
+  int n = 20;
+  uint64_t seed = 1;
+  int jobs = 1;
+  double valve_xy_mm = 300, valve_yaw_deg = 10;
+  double start_xy_mm = 300, start_yaw_deg = 20;
+  double noise_min = 0.5, noise_max = 3.0;
+  double head_eye_error_deg = 0, head_eye_error_mm = 0;
+  double joint_offset_error_deg = 0;
+};
+
+void SetPath(Value& node, const std::vector<std::string>& path, size_t i, const Value& v) {
+  if (i + 1 == path.size()) {
+    node.Set(path[i], v);
+    return;
+  }
+  Value child = node.Has(path[i]) && node.At(path[i]).IsMap() ? node.At(path[i]) : Value::Map();
+  SetPath(child, path, i + 1, v);
+  node.Set(path[i], child);
+}
+
+const Value* GetPath(const Value& node, const std::vector<std::string>& path) {
+  const Value* v = &node;
+  for (const auto& k : path) {
+    if (!v->IsMap() || !(v = v->Find(k))) return nullptr;
+  }
+  return v;
+}
+
+Value Numbers(const std::vector<double>& v) {
+  Value l = Value::List();
+  for (double x : v) l.Append(Value(x));
+  return l;
+}
+
+// A random unit vector.
+Eigen::Vector3d RandomAxis(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0, 1);
+  Eigen::Vector3d a(n(rng), n(rng), n(rng));
+  return a.norm() > 1e-9 ? Eigen::Vector3d(a.normalized()) : Eigen::Vector3d::UnitX();
+}
+
+Value Perturb(const Value& base, const TrialsOptions& o, uint64_t trial_seed, Value* what) {
+  std::mt19937_64 rng(trial_seed * 7919 + 17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Value s = base;
+  *what = Value::Map();
+  // Valve pose.
+  if (const Value* pose = GetPath(s, {"world", "valve", "pose"}); pose && pose->IsMap() && pose->Has("xyz")) {
+    std::vector<double> xyz = pose->At("xyz").AsDoubleList();
+    std::vector<double> rpy = pose->Has("rpy_deg") ? pose->At("rpy_deg").AsDoubleList() : std::vector<double>{0, 0, 0};
+    xyz[0] += o.valve_xy_mm * u(rng);
+    xyz[1] += o.valve_xy_mm * u(rng);
+    rpy[2] += o.valve_yaw_deg * u(rng);
+    Value p = *pose;
+    p.Set("xyz", Numbers(xyz));
+    p.Set("rpy_deg", Numbers(rpy));
+    SetPath(s, {"world", "valve", "pose"}, 0, p);
+    what->Set("valve_xyz", Numbers(xyz));
+    what->Set("valve_rpy_deg", Numbers(rpy));
+  }
+  // Robot start pose.
+  {
+    Value ip = Value::Map();
+    if (const Value* p = GetPath(s, {"robot", "base", "initial_pose"})) ip = *p;
+    const double x = ip.GetDouble("x", 0) + o.start_xy_mm * u(rng);
+    const double y = ip.GetDouble("y", 0) + o.start_xy_mm * u(rng);
+    const double yaw = ip.GetDouble("yaw_deg", 0) + o.start_yaw_deg * u(rng);
+    Value np = Value::Map();
+    np.Set("x", x);
+    np.Set("y", y);
+    np.Set("yaw_deg", yaw);
+    SetPath(s, {"robot", "base", "initial_pose"}, 0, np);
+    what->Set("start", Numbers({x, y, yaw}));
+  }
+  // Image noise.
+  const double sigma = o.noise_min + (o.noise_max - o.noise_min) * 0.5 * (u(rng) + 1);
+  SetPath(s, {"sim", "render", "noise_sigma"}, 0, Value(sigma));
+  what->Set("noise_sigma", sigma);
+  // Head-eye error: the believed T_head_cam is the scenario's believed one moved
+  // by a fixed magnitude in a random direction.
+  if (o.head_eye_error_deg > 0 || o.head_eye_error_mm > 0) {
+    const Value* he = GetPath(s, {"believed", "T_head_cam"});
+    if (!he) he = GetPath(s, {"robot", "T_head_cam"});
+    if (he) {
+      const Transform T = ReadTransform(*he);
+      const Transform D = MakeTransform(RotationFromAxisAngle(RadFromDeg(o.head_eye_error_deg) * RandomAxis(rng)),
+                                        o.head_eye_error_mm * RandomAxis(rng));
+      SetPath(s, {"believed", "T_head_cam"}, 0, TransformToValue(T * D));
+    }
+  }
+  // Kinematic calibration error: believed joint offsets ~ N(0, σ).
+  if (o.joint_offset_error_deg > 0) {
+    std::normal_distribution<double> n(0, o.joint_offset_error_deg);
+    for (const char* arm : {"left", "right"}) {
+      const Value* chain = GetPath(s, {"believed", "arms", arm});
+      if (!chain) chain = GetPath(s, {"robot", "arms", arm});
+      if (!chain) continue;
+      Value c = *chain;
+      Value links = Value::List();
+      for (const auto& l : chain->At("links").items()) {
+        Value m = l;
+        const bool deg = !m.Has("offset");
+        const double off = deg ? m.GetDouble("offset_deg", 0) : m.At("offset").AsDouble();
+        if (deg) m.Set("offset_deg", off + n(rng));
+        else m.Set("offset", off + RadFromDeg(n(rng)));
+        links.Append(m);
+      }
+      c.Set("links", links);
+      SetPath(s, {"believed", "arms", arm}, 0, c);
+    }
+  }
+  return s;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double idx = q * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(idx)), hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (idx - lo) * (v[hi] - v[lo]);
+}
+
+Value Distribution(const std::vector<double>& v) {
+  Value d = Value::Map();
+  d.Set("n", static_cast<int64_t>(v.size()));
+  if (v.empty()) return d;
+  d.Set("median", Percentile(v, 0.5));
+  d.Set("p90", Percentile(v, 0.9));
+  d.Set("max", *std::max_element(v.begin(), v.end()));
+  return d;
+}
+
+int RunTrials(const TrialsOptions& opts, const Context& ctx) {
+  LoadPlugins(ctx);
+  const Value scenario = LoadScenario(opts.scenario);
+  std::vector<Value> results(opts.n);
+  std::atomic<int> next{0};
+  std::mutex mutex;
+  Progress progress("trials", opts.n);
+  auto worker = [&] {
+    while (true) {
+      const int i = next++;
+      if (i >= opts.n) return;
+      const uint64_t seed = opts.seed + static_cast<uint64_t>(i);
+      Value what;
+      Value r;
+      try {
+        const Value s = Perturb(scenario, opts, seed, &what);
+        TaskRunOptions o;
+        o.seed = seed;
+        r = RunTask(s, o).json;
+      } catch (const Error& e) {
+        r = Value::Map();
+        r.Set("success", false);
+        r.Set("outcome", "error");
+        r.Set("message", std::string(e.what()));
+        r.Set("failed_stage", "setup");
+      }
+      r.Set("trial", i);
+      r.Set("perturbation", what);
+      std::lock_guard<std::mutex> lock(mutex);
+      results[i] = r;
+      progress.Step(std::string(r.At("success").AsBool() ? "ok" : "FAILED") + " trial " + std::to_string(i));
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::max(1, opts.jobs); ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  progress.Done();
+
+  int successes = 0;
+  Value by_stage = Value::Map();
+  std::vector<double> mm, deg, wall, rtf;
+  for (const auto& r : results) {
+    if (r.At("success").AsBool()) {
+      ++successes;
+    } else {
+      const std::string st = r.GetString("failed_stage", "unknown");
+      by_stage.Set(st, by_stage.GetInt(st, 0) + 1);
+    }
+    for (const char* arm : {"left", "right"}) {
+      const Value* a = GetPath(r, {"alignment_error_mm", arm});
+      const Value* b = GetPath(r, {"alignment_error_deg", arm});
+      if (a && a->IsNumber()) mm.push_back(a->AsDouble());
+      if (b && b->IsNumber()) deg.push_back(b->AsDouble());
+    }
+    if (r.Has("wall_s")) wall.push_back(r.At("wall_s").AsDouble());
+    if (r.Has("realtime_factor")) rtf.push_back(r.At("realtime_factor").AsDouble());
+  }
+  Value out = Value::Map();
+  out.Set("n", opts.n);
+  out.Set("successes", successes);
+  out.Set("success_rate", opts.n ? static_cast<double>(successes) / opts.n : 0.0);
+  out.Set("failures_by_stage", by_stage);
+  out.Set("alignment_error_mm", Distribution(mm));
+  out.Set("alignment_error_deg", Distribution(deg));
+  out.Set("wall_s", Distribution(wall));
+  out.Set("realtime_factor", Distribution(rtf));
+  Value inj = Value::Map();
+  inj.Set("head_eye_error_deg", opts.head_eye_error_deg);
+  inj.Set("head_eye_error_mm", opts.head_eye_error_mm);
+  inj.Set("joint_offset_error_deg", opts.joint_offset_error_deg);
+  out.Set("injected", inj);
+  if (ctx.json) {
+    Value trials = Value::List();
+    for (const auto& r : results) {
+      Value brief = Value::Map();
+      for (const char* k : {"trial", "success", "outcome", "failed_stage", "message", "alignment_error_mm",
+                            "alignment_error_deg", "valve_angle_deg", "sim_time_s", "perturbation"})
+        if (r.Has(k)) brief.Set(k, r.At(k));
+      trials.Append(brief);
+    }
+    Value full = Value::Map();
+    full.Set("trials", trials);
+    PrintJson(full);
+    PrintJson(out);  // the last line: the summary
+  } else {
+    std::printf("%d/%d successful (%.1f %%)\n", successes, opts.n, 100.0 * successes / std::max(1, opts.n));
+    for (const auto& [stage, count] : by_stage.entries())
+      std::printf("  failed in %s: %lld\n", stage.c_str(), static_cast<long long>(count.AsInt()));
+    auto line = [](const char* name, const Value& d, const char* unit) {
+      if (d.GetInt("n", 0) == 0) {
+        std::printf("  %s: n/a\n", name);
+        return;
+      }
+      std::printf("  %s: median %.3f %s, p90 %.3f, max %.3f (n = %lld)\n", name, d.At("median").AsDouble(), unit,
+                  d.At("p90").AsDouble(), d.At("max").AsDouble(), static_cast<long long>(d.At("n").AsInt()));
+    };
+    line("alignment error", out.At("alignment_error_mm"), "mm");
+    line("alignment error", out.At("alignment_error_deg"), "deg");
+    line("real-time factor", out.At("realtime_factor"), "x");
+    for (const auto& r : results)
+      if (!r.At("success").AsBool())
+        std::printf("  trial %lld: %s\n", static_cast<long long>(r.At("trial").AsInt()), r.GetString("message", "").c_str());
+  }
+  return 0;
+}
+
+Action SetupTrials(CLI::App& app, Context& ctx) {
+  auto o = std::make_shared<TrialsOptions>();
+  app.add_option("--scenario", o->scenario, "Scenario file or embedded name (default: valve)");
+  app.add_option("--n", o->n, "Number of trials")->check(CLI::PositiveNumber);
+  app.add_option("--seed", o->seed, "First seed (trial i uses seed + i)");
+  app.add_option("--jobs", o->jobs, "Trials run in parallel")->check(CLI::PositiveNumber);
+  app.add_option("--valve-xy-mm", o->valve_xy_mm, "Valve position randomisation, ± mm in x and y");
+  app.add_option("--valve-yaw-deg", o->valve_yaw_deg, "Valve heading randomisation, ± deg");
+  app.add_option("--start-xy-mm", o->start_xy_mm, "Robot start position randomisation, ± mm");
+  app.add_option("--start-yaw-deg", o->start_yaw_deg, "Robot start heading randomisation, ± deg");
+  app.add_option("--noise-min", o->noise_min, "Smallest image noise sigma (8-bit levels)");
+  app.add_option("--noise-max", o->noise_max, "Largest image noise sigma");
+  app.add_option("--head-eye-error-deg", o->head_eye_error_deg, "Injected head-eye rotation error (deg, random axis)");
+  app.add_option("--head-eye-error-mm", o->head_eye_error_mm, "Injected head-eye translation error (mm, random direction)");
+  app.add_option("--joint-offset-error-deg", o->joint_offset_error_deg,
+                 "Injected arm joint-offset error, sigma per joint (deg)");
+  AddJsonFlag(app, ctx);
+  return [o, &ctx] { return RunTrials(*o, ctx); };
+}
+
+}  // namespace
+
+VGRASP_SUBCOMMAND("trials", "Randomized trials of the task: success rate, failures by stage, errors", SetupTrials);
+
+}  // namespace vgrasp::cli
