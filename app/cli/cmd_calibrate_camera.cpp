@@ -106,10 +106,6 @@ bool DetectCorners(const std::string& file, const Pattern& pat, cv::Size* size, 
 
 int RunCalibrate(const CalibOptions& o, const Context& ctx, bool stereo) {
   const Pattern pat = ParsePattern(o.pattern);
-  if (stereo && o.right.empty())
-    throw Error(ExitCode::kUsage, "calibrate stereo needs --right GLOB for the right camera's images");
-  if (!stereo && !o.right.empty())
-    throw Error(ExitCode::kUsage, "--right is for `calibrate stereo`; `calibrate camera` takes one camera");
   if (!ctx.force && std::filesystem::exists(o.out))
     throw Error(ExitCode::kOutputExists, "output exists (use --force to overwrite)", {o.out});
   LoadPlugins(ctx);

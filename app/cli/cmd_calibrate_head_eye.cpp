@@ -4,6 +4,7 @@
 // Solves T_head_cam (AX = XB) with one head_eye_calibrator (default `refined`)
 // or all of them side by side, and reports residuals, the chapter's
 // T_base_pattern spread and the data diagnostics. docs/cli.md.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>

@@ -33,8 +33,6 @@ Eigen::Vector3d SolveTranslationLs(const std::vector<HeadEyeMotion>& motions, co
 // nls.cpp (Ceres): eq. 21-23 — minimise J = Σ‖ω_L − R(α,β,γ) ω_R‖² over Z-Y-Z
 // Euler angles from `zyz0`; returns the refined angles.
 Eigen::Vector3d RefineZyz(const std::vector<AxisPair>& axes, const Eigen::Vector3d& zyz0, int* iterations);
-// Same functor as used in RefineZyz, evaluated in doubles (for tests).
-Eigen::Matrix3d ZyzRotationForTest(const Eigen::Vector3d& zyz);
 
 struct RefinedParams {
   std::string loss = "huber";   // huber | cauchy | none

@@ -137,8 +137,6 @@ std::vector<Residual6> CameraResiduals(const std::vector<HeadEyeSample>& samples
 
 }  // namespace
 
-Eigen::Matrix3d ZyzRotationForTest(const Eigen::Vector3d& zyz) { return ZyzRotation(zyz.data()); }
-
 Eigen::Vector3d RefineZyz(const std::vector<AxisPair>& axes, const Eigen::Vector3d& zyz0, int* iterations) {
   Eigen::Vector3d zyz = zyz0;
   ceres::Problem problem;

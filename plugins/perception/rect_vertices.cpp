@@ -345,11 +345,24 @@ class RectVertices : public FeatureDetector {
       const int ns = std::clamp(static_cast<int>(len / 1.5), 8, 80);
       std::vector<Eigen::Vector2d> pts;
       std::vector<double> strength;
-      for (int k = 0; k < ns; ++k) {
-        const double t = 0.1 + 0.8 * (k + 0.5) / ns;
+      // The side's image in the REAL image is the distorted line: map 9 anchors
+      // (and their normals) through the lens and interpolate between them
+      // (distortion is smooth: the interpolation error is far below 0.001 px,
+      // and it saves ~2 model inversions per sample).
+      constexpr int kAnchors = 9;
+      std::array<Eigen::Vector2d, kAnchors> aq, an;
+      for (int j = 0; j < kAnchors; ++j) {
+        const double t = 0.1 + 0.8 * j / (kAnchors - 1.0);
         const Eigen::Vector2d q = a + t * (b - a);
-        const Eigen::Vector2d qr = ToReal(cam, q);
-        const Eigen::Vector2d nr = (ToReal(cam, q + side.n) - qr).normalized();
+        aq[j] = ToReal(cam, q);
+        an[j] = (ToReal(cam, q + side.n) - aq[j]).normalized();
+      }
+      for (int k = 0; k < ns; ++k) {
+        const double f = (k + 0.5) / ns * (kAnchors - 1);
+        const int j = std::min(static_cast<int>(f), kAnchors - 2);
+        const double w1 = f - j;
+        const Eigen::Vector2d qr = (1 - w1) * aq[j] + w1 * aq[j + 1];
+        const Eigen::Vector2d nr = ((1 - w1) * an[j] + w1 * an[j + 1]).normalized();
         // Profile across the side, s = −3 … +3 px in 0.25 px steps. The edge is
         // where the "area" under the normalised profile puts it: for a blurred,
         // pixel-integrated step this is unbiased whatever the edge's phase

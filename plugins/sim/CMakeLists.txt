@@ -4,7 +4,7 @@
 add_library(vgrasp_sim STATIC renderer.cpp sim_scenario.cpp sim_backend.cpp)
 target_link_libraries(vgrasp_sim PUBLIC vgrasp_core)
 target_include_directories(vgrasp_sim PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_compile_options(vgrasp_sim PRIVATE -Wall -Wextra -Wno-missing-field-initializers -g)
+target_compile_options(vgrasp_sim PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 set_target_properties(vgrasp_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 vgrasp_add_plugin(sim SOURCES sim_plugin.cpp LINK vgrasp_sim)

@@ -405,7 +405,10 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
   rgb.resize(static_cast<size_t>(W) * H * 3);
   thread_local std::vector<int> region;
   region.resize(static_cast<size_t>(W) * H);
-  std::vector<std::vector<int>> tile_cands(static_cast<size_t>(table.tiles_x) * table.tiles_y);
+  const size_t n_tiles = static_cast<size_t>(table.tiles_x) * table.tiles_y;
+  std::vector<std::vector<int>> tile_cands(n_tiles);
+  thread_local std::vector<uint8_t> tile_uniform;  // every pixel of the tile in one region
+  tile_uniform.assign(n_tiles, 0);
   std::vector<float> depth(RayTable::kTile * RayTable::kTile);
   std::vector<int> who(RayTable::kTile * RayTable::kTile);
   const uint8_t* noise_tex = NoiseTexture().data();
@@ -569,6 +572,17 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
           }
         }
       }
+      {
+        const int r0 = region[static_cast<size_t>(v0) * W + u0];
+        bool uni = true;
+        for (int v = v0; v < v1 && uni; ++v)
+          for (int u = u0; u < u1; ++u)
+            if (region[static_cast<size_t>(v) * W + u] != r0) {
+              uni = false;
+              break;
+            }
+        tile_uniform[tile] = uni;
+      }
       if (stats) {
         t_vis += (t_a - t_b).count();
         t_shade += (now() - t_a).count();
@@ -596,22 +610,40 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
   // Edge pixels: region differs from the right or lower neighbour; both get
   // re-rendered with the sub-samples (box filter over the pixel).
   thread_local std::vector<uint8_t> edge;
+  thread_local std::vector<uint32_t> edge_list;
   edge.assign(static_cast<size_t>(W) * H, 0);
-  for (int v = 0; v < H; ++v) {
-    for (int u = 0; u < W; ++u) {
-      const size_t p = static_cast<size_t>(v) * W + u;
-      if (u + 1 < W && region[p] != region[p + 1]) edge[p] = edge[p + 1] = 1;
-      if (v + 1 < H && region[p] != region[p + W]) edge[p] = edge[p + W] = 1;
-      if (u + 1 < W && v + 1 < H && region[p] != region[p + W + 1]) edge[p] = edge[p + W + 1] = 1;
+  edge_list.clear();
+  auto mark = [&](size_t p) {
+    if (!edge[p]) edge[p] = 1, edge_list.push_back(static_cast<uint32_t>(p));
+  };
+  auto check = [&](int u, int v) {
+    const size_t p = static_cast<size_t>(v) * W + u;
+    if (u + 1 < W && region[p] != region[p + 1]) mark(p), mark(p + 1);
+    if (v + 1 < H && region[p] != region[p + W]) mark(p), mark(p + W);
+    if (u + 1 < W && v + 1 < H && region[p] != region[p + W + 1]) mark(p), mark(p + W + 1);
+  };
+  for (int ty = 0; ty < table.tiles_y; ++ty) {
+    for (int tx = 0; tx < table.tiles_x; ++tx) {
+      const int u0 = tx * RayTable::kTile, v0 = ty * RayTable::kTile;
+      const int u1 = std::min(W, u0 + RayTable::kTile), v1 = std::min(H, v0 + RayTable::kTile);
+      if (tile_uniform[ty * table.tiles_x + tx]) {
+        // Inside a one-region tile no pair differs: only pairs reaching into
+        // the next tiles (last column, last row) need a look.
+        for (int v = v0; v < v1; ++v) check(u1 - 1, v);
+        for (int u = u0; u < u1 - 1; ++u) check(u, v1 - 1);
+      } else {
+        for (int v = v0; v < v1; ++v)
+          for (int u = u0; u < u1; ++u) check(u, v);
+      }
     }
   }
   const int S = table.samples;
   const float inv = 1.f / S;
-  for (int v = 0; v < H; ++v) {
-    const int ty = v / RayTable::kTile;
-    for (int u = 0; u < W; ++u) {
-      const size_t p = static_cast<size_t>(v) * W + u;
-      if (!edge[p]) continue;
+  for (const uint32_t pix : edge_list) {
+    const size_t p = pix;
+    const int v = static_cast<int>(p / W), u = static_cast<int>(p % W);
+    {
+      const int ty = v / RayTable::kTile;
       const std::vector<int>& cand = tile_cands[ty * table.tiles_x + u / RayTable::kTile];
       float acc[3] = {0, 0, 0};
       for (int k = 0; k < S; ++k) {

@@ -37,6 +37,7 @@ ParamSchema CoarseAlignStage::Schema() {
       .Number("goal_tolerance_rad", 0.01, "and this rotation error (rad)")
       .Number("green_area_px", 2000, "green mark area in the wrist camera that ends the stage (px)")
       .Number("green_near_mm", 25, "…when the pose error is also below this (mm)")
+      .Number("green_near_rad", 0.01, "…and the rotation error below this (rad): the wrist IBVS corrects only θz")
       .Number("neck_gain", 2.0, "head tracking gain (1/s)")
       .Number("lost_timeout_s", 2.0, "report the mark lost after this long without a pose (s)");
   return s;
@@ -191,7 +192,8 @@ StageOutput CoarseAlignStage::Step(StageContext& ctx, const Observation& obs) {
     ctx.errors().Set("arm_" + name + "_rad", d.rotation_rad);
     Look(ctx, obs, "wrist_" + name, gdet, 0, &wrist_[arm]);
     const double area = wrist_[arm].blob ? wrist_[arm].blob->area_px : 0;
-    const bool sees = area >= p_.At("green_area_px").AsDouble() && d.translation_mm < p_.At("green_near_mm").AsDouble();
+    const bool sees = area >= p_.At("green_area_px").AsDouble() && d.translation_mm < p_.At("green_near_mm").AsDouble() &&
+                      d.rotation_rad < p_.At("green_near_rad").AsDouble();
     const bool reached =
         d.translation_mm < p_.At("goal_tolerance_mm").AsDouble() && d.rotation_rad < p_.At("goal_tolerance_rad").AsDouble();
     if (sees || reached) arm_done_[arm] = true;

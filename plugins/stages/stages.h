@@ -15,6 +15,7 @@ class SearchStage final : public StageController {
  public:
   static ParamSchema Schema();
   explicit SearchStage(const Value& p) : p_(p) {}
+  std::vector<std::string> RequiredCameras() const override { return {"head_left", "head_right"}; }
   void Enter(StageContext& ctx) override;
   StageOutput Step(StageContext& ctx, const Observation& obs) override;
 
@@ -35,6 +36,7 @@ class ApproachStage final : public StageController {
  public:
   static ParamSchema Schema();
   explicit ApproachStage(const Value& p) : p_(p) {}
+  std::vector<std::string> RequiredCameras() const override { return {"head_left", "head_right"}; }
   void Enter(StageContext& ctx) override;
   StageOutput Step(StageContext& ctx, const Observation& obs) override;
 
@@ -52,6 +54,7 @@ class CoarseAlignStage final : public StageController {
  public:
   static ParamSchema Schema();
   explicit CoarseAlignStage(const Value& p) : p_(p) {}
+  std::vector<std::string> RequiredCameras() const override { return {"head_left", "head_right", "wrist_left", "wrist_right"}; }
   void Enter(StageContext& ctx) override;
   StageOutput Step(StageContext& ctx, const Observation& obs) override;
 
@@ -73,6 +76,7 @@ class PreciseAlignStage final : public StageController {
  public:
   static ParamSchema Schema();
   explicit PreciseAlignStage(const Value& p) : p_(p) {}
+  std::vector<std::string> RequiredCameras() const override { return {"wrist_left", "wrist_right"}; }
   void Enter(StageContext& ctx) override;
   StageOutput Step(StageContext& ctx, const Observation& obs) override;
 
@@ -100,6 +104,7 @@ class GraspStage final : public StageController {
  public:
   static ParamSchema Schema();
   explicit GraspStage(const Value& p) : p_(p) {}
+  std::vector<std::string> RequiredCameras() const override { return {"wrist_left", "wrist_right"}; }
   void Enter(StageContext& ctx) override;
   StageOutput Step(StageContext& ctx, const Observation& obs) override;
 

@@ -215,4 +215,9 @@ task:
     - name: grasp
       controller: grasp
       timeout_s: 60
-      params: {turn_angle_deg: 90}
+      params: {turn_angle_deg: 90, max_advance_mm: 110}
+  # Desired wrist features f* = (u, v, s, θ) of the green marks at the taught
+  # pre-grasp poses (teach-by-showing: `vgrasp teach --out f_star.yaml`).
+  f_star:
+    left: {u: 303.78, v: 239.98, s: 12662, theta_rad: 1.57075}
+    right: {u: 303.78, v: 240.02, s: 12661, theta_rad: 1.57077}

@@ -6,7 +6,8 @@
 // Noise: camera pose (T_cam_pattern) rotation σ_r per axis and translation σ_t
 // per axis; the robot pose (T_base_head) gets σ_r/5 and σ_t/5.
 //
-//   bench_head_eye [--seeds=N] [--methods=a,b,...]   (Google Benchmark flags too)
+//   bench_head_eye [--seeds=N] [--methods=a,b:key=value,...] [--level=ROT_DEG,TRANS_MM] [--motions=N]
+//   (and Google Benchmark's flags)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 
 #include "head_eye/head_eye_synthetic.h"
 #include "vgrasp/calib/head_eye_calibrator.h"
+#include "vgrasp/io/yaml.h"
 #include "vgrasp/plugin/registry.h"
 
 namespace {
@@ -33,8 +35,8 @@ struct Level {
   double rot_deg, trans_mm;
 };
 // The range, both corners: rotation 0.05-1°, translation 0.1-2 mm.
-const std::vector<Level> kLevels = {{0.05, 0.1}, {0.05, 2.0}, {0.2, 0.5}, {0.5, 1.0}, {1.0, 0.1}, {1.0, 2.0}};
-const std::vector<int> kMotions = {3, 10, 30};
+std::vector<Level> kLevels = {{0.05, 0.1}, {0.05, 2.0}, {0.2, 0.5}, {0.5, 1.0}, {1.0, 0.1}, {1.0, 2.0}};
+std::vector<int> kMotions = {3, 10, 30};
 
 double Quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
@@ -50,9 +52,7 @@ std::unique_ptr<HeadEyeCalibrator> MakeMethod(const std::string& spec) {
   Value params = Value::Map();
   while (std::getline(ss, kv, ':')) {
     const size_t eq = kv.find('=');
-    const std::string val = kv.substr(eq + 1);
-    if (val == "true" || val == "false") params.Set(kv.substr(0, eq), val == "true");
-    else params.Set(kv.substr(0, eq), val);
+    params.Set(kv.substr(0, eq), ParseYaml(kv.substr(eq + 1)));
   }
   return Registry::Default().Create<HeadEyeCalibrator>(name, params);
 }
@@ -109,6 +109,11 @@ int main(int argc, char** argv) {
       std::stringstream ss(argv[i] + 10);
       std::string m;
       while (std::getline(ss, m, ',')) g_methods.push_back(m);
+    } else if (std::strncmp(argv[i], "--level=", 8) == 0) {
+      Level lv{};
+      if (std::sscanf(argv[i] + 8, "%lf,%lf", &lv.rot_deg, &lv.trans_mm) == 2) kLevels = {lv};
+    } else if (std::strncmp(argv[i], "--motions=", 10) == 0) {
+      kMotions = {std::max(2, std::atoi(argv[i] + 10))};
     } else {
       rest.push_back(argv[i]);
     }

@@ -2,6 +2,7 @@
 // and stereo), refusals, and the real-data check against cv::stereoCalibrate.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <iomanip>
 #include <random>
 
@@ -166,6 +167,30 @@ TEST(CeresBa, RefusesTooFewViewsOrPoints) {
   r = MakeCalibrator()->Calibrate(problem);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.message.find("view view1 has 5 points; at least 6 are needed"), std::string::npos) << r.message;
+  problem = Synthetic(rig, 4, 0.0, true);
+  problem.right.pop_back();
+  r = MakeCalibrator()->Calibrate(problem);
+  EXPECT_NE(r.message.find("stereo views must be paired: 4 left and 3 right views"), std::string::npos) << r.message;
+  problem = Synthetic(rig, 4, 0.0, false);
+  problem.model = "fisheye9";
+  r = MakeCalibrator()->Calibrate(problem);
+  EXPECT_NE(r.message.find("unknown camera model 'fisheye9'"), std::string::npos) << r.message;
+  problem.model = "radial2";
+  problem.width = 0;
+  r = MakeCalibrator()->Calibrate(problem);
+  EXPECT_NE(r.message.find("the image size is not set"), std::string::npos) << r.message;
+  problem.width = 768;
+  problem.left[2].image_points.pop_back();
+  r = MakeCalibrator()->Calibrate(problem);
+  EXPECT_NE(r.message.find("view view2: object and image point counts differ"), std::string::npos) << r.message;
+  Value bad = Value::Map();
+  bad.Set("loss_scale_px", -1.0);
+  try {
+    MakeCalibrator(bad);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("loss_scale_px must be > 0"), std::string::npos) << e.what();
+  }
 }
 
 // The real-data check of issue 3: same corners, our opencv-model stereo RMS no
@@ -244,6 +269,20 @@ TEST(CalibrateCli, RefusalsAreClear) {
   EXPECT_EQ(r.exit_code, 8);
   EXPECT_NE(r.err.find("chessboard was found in only 0 of 4 images; at least 3 views are needed"), std::string::npos)
       << r.err;
+  r = testing::RunCli("calibrate camera --images '" + d + "/left0[1-4].jpg' --pattern chessboard:9x6:25 --model fisheye9 --out " +
+                      (tmp / "cam.yaml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--model: unknown camera model 'fisheye9'"), std::string::npos) << r.err;
+  {
+    // A second image of another size.
+    const std::string other = tmp / "left99.pgm";
+    std::ofstream(other, std::ios::binary) << "P5\n32 32\n255\n" << std::string(32 * 32, '\x80');
+    std::filesystem::copy_file(d + "/left01.jpg", tmp / "left01.jpg");
+    r = testing::RunCli("calibrate camera --images " + tmp.path().string() + " --pattern chessboard:9x6:25 --out " +
+                        (tmp / "cam.yaml"));
+    EXPECT_EQ(r.exit_code, 4);
+    EXPECT_NE(r.err.find("image is 32x32 but the first image is 640x480"), std::string::npos) << r.err;
+  }
   r = testing::RunCli("calibrate stereo --images '" + d + "/left0[1-4].jpg' --right '" + d +
                       "/right0[1-3].jpg' --pattern chessboard:9x6:25 --out " + (tmp / "rig.yaml"));
   EXPECT_EQ(r.exit_code, 4);

@@ -149,6 +149,72 @@ TEST(CameraIo, UnsupportedContentNamesKeyAndLine) {
   EXPECT_THROW(ParseCameraFileFormat("matlab"), Error);
 }
 
+// Every refusal of a foreign camera file names what is wrong (and where).
+struct BadFile {
+  std::string label, text, expect;
+  bool stereo = false;
+};
+
+class CameraFileErrors : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(CameraFileErrors, AreExplained) {
+  testing::LoadTestPlugins();
+  testing::TempDir tmp;
+  const std::string path = tmp / "cam.yaml";
+  Write(path, GetParam().text);
+  try {
+    if (GetParam().stereo)
+      ImportStereoRig(path);
+    else
+      ImportCamera(path);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(GetParam().expect), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cam.yaml"), std::string::npos) << e.what();
+  }
+}
+
+const std::string kK = "camera_matrix: {rows: 3, cols: 3, data: [500, 0, 320, 0, 500, 240, 0, 0, 1]}\n";
+const std::string kSize = "image_width: 640\nimage_height: 480\n";
+const std::string kKalibr = "  camera_model: pinhole\n  intrinsics: [400, 400, 320, 240]\n  resolution: [640, 480]\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    Foreign, CameraFileErrors,
+    ::testing::Values(
+        BadFile{"skew", kSize + "camera_matrix: {rows: 3, cols: 3, data: [500, 2, 320, 0, 500, 240, 0, 0, 1]}\n"
+                        "distortion_coefficients: [0, 0, 0, 0, 0]\n", "camera matrix has skew"},
+        BadFile{"coefficient_count", kSize + kK + "distortion_coefficients: [0.1, 0.2, 0.3]\n",
+                "OpenCV distortion has 4, 5, 8, 12 or 14 coefficients, found 3"},
+        BadFile{"thin_prism", kSize + kK + "distortion_coefficients: [0, 0, 0, 0, 0, 0, 0, 0, 0.01, 0, 0, 0]\n",
+                "thin-prism and tilt coefficients (beyond k6) are not supported"},
+        BadFile{"ros_model", kSize + kK + "distortion_model: equidistant\ndistortion_coefficients: [0, 0, 0, 0]\n",
+                "ROS distortion_model 'equidistant' is not supported"},
+        BadFile{"size_missing", kK + "distortion_coefficients: [0, 0, 0, 0, 0]\n", "missing required key"},
+        BadFile{"kalibr_model", "cam0:\n  camera_model: omni\n  intrinsics: [1, 400, 400, 320, 240]\n  resolution: [640, 480]\n",
+                "Kalibr camera_model 'omni' is not supported"},
+        BadFile{"kalibr_intrinsics", "cam0:\n  camera_model: pinhole\n  intrinsics: [400, 400, 320]\n  resolution: [640, 480]\n",
+                "Kalibr intrinsics must be [fu, fv, pu, pv]"},
+        BadFile{"kalibr_radtan", "cam0:\n" + kKalibr + "  distortion_model: radtan\n  distortion_coeffs: [0.1, 0.2]\n",
+                "Kalibr radtan has 4 coefficients"},
+        BadFile{"opencv_stereo_keys", kSize + kK + "distortion_coefficients: [0, 0, 0, 0, 0]\n",
+                "an OpenCV stereo file needs M1, D1, M2, D2, R, T", true},
+        BadFile{"opencv_stereo_R", kSize + "M1: [[500, 0, 320], [0, 500, 240], [0, 0, 1]]\nD1: [0, 0, 0, 0]\n"
+                "M2: [[500, 0, 320], [0, 500, 240], [0, 0, 1]]\nD2: [0, 0, 0, 0]\nR: [[1, 0, 0], [0, 2, 0], [0, 0, 1]]\n"
+                "T: [-100, 0, 0]\n", "R is not a rotation", true},
+        BadFile{"ros_is_mono", kSize + kK + "distortion_model: plumb_bob\ndistortion_coefficients: [0, 0, 0, 0, 0]\n",
+                "a ROS camera_info file holds one camera", true},
+        BadFile{"not_a_rig", "hello: 1\n", "not a stereo rig file this version understands", true}),
+    [](const auto& info) { return info.param.label; });
+
+TEST(CameraIo, KalibrExportRefusesK3) {
+  try {
+    ExportCamera(*SampleOpenCv(), CameraFileFormat::kKalibr);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Kalibr's radtan model has only k1 k2 p1 p2"), std::string::npos) << e.what();
+  }
+}
+
 // radial2 → opencv over the chapter's image. Brown–Conrady has one radial
 // polynomial for both axes while radial2 has separate ku, kv, so the fit cannot
 // be exact; we require the disagreement the fit reports to be the one we

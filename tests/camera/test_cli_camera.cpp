@@ -109,6 +109,9 @@ TEST(CameraCli, BadPointsAreAUsageError) {
   const auto q = RunCli("camera unproject --pixels 'a,b'");
   EXPECT_EQ(q.exit_code, 2);
   EXPECT_NE(q.err.find("--pixels: item 0 'a,b' is not 2"), std::string::npos) << q.err;
+  const auto e = RunCli("camera project --points ' ; '");
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find("--points: no values given"), std::string::npos) << e.err;
 }
 
 TEST(CameraCli, MalformedRigNamesKeyAndLine) {
@@ -134,6 +137,14 @@ TEST(CameraCli, UndistortRefusesWrongSizeAndExistingOutput) {
   auto r = RunCli("camera undistort --image " + small + " --out " + (tmp / "o.png"));
   EXPECT_EQ(r.exit_code, 4);
   EXPECT_NE(r.err.find("image is 10x10 but the left camera of the rig is 768x576"), std::string::npos) << r.err;
+  const std::string deep = tmp / "deep.pgm";  // 16-bit
+  {
+    std::ofstream f(deep, std::ios::binary);
+    f << "P5\n768 576\n65535\n" << std::string(768 * 576 * 2, '\x10');
+  }
+  r = RunCli("camera undistort --image " + deep + " --out " + (tmp / "o.png"));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("expected an 8-bit grey or colour image"), std::string::npos) << r.err;
   r = RunCli("camera undistort --image " + (tmp / "none.png") + " --out " + (tmp / "o.png"));
   EXPECT_EQ(r.exit_code, 4);
   EXPECT_NE(r.err.find("cannot read image"), std::string::npos) << r.err;
@@ -149,6 +160,9 @@ TEST(CameraCli, UndistortRefusesWrongSizeAndExistingOutput) {
   EXPECT_NE(r.err.find("use --force"), std::string::npos) << r.err;
   r = RunCli("camera undistort --force --image " + big + " --out " + (tmp / "o.png"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = RunCli("camera undistort --image " + big + " --out " + (tmp / "no_such_dir/o.png"));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("cannot write image"), std::string::npos) << r.err;
 }
 
 // radial2 -> opencv in Kalibr format: the report's max disagreement bounds the

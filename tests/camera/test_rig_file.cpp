@@ -110,9 +110,39 @@ INSTANTIATE_TEST_SUITE_P(
                "rotation part is not orthonormal", 6},
         BadRig{"bottom_row", "[0, 0, 0, 1]", "[0, 0, 1, 1]", "T_right_left", "bottom row", 9},
         BadRig{"units", "units: mm", "units: m", "units", "units must be 'mm'", 1},
+        BadRig{"camera_not_a_map", "left:  {model: radial2, kx: 1082.3, ky: 1067.8, u0: 324.6, v0: 248.3, ku: 4.2180e-7, kv: 3.6959e-7}",
+               "left: 5", "left", "a camera must be a map", 3},
+        BadRig{"model_not_string", "model: radial2, kx: 1252.2", "model: 7, kx: 1252.2", "right.model",
+               "model must be a string", 4},
+        BadRig{"size_not_positive", "[768, 576]", "[0, 576]", "image_size", "image_size must be positive", 2},
         BadRig{"size_in_camera", "kv: 3.6927e-7}", "kv: 3.6927e-7, width: 640}", "right.width",
                "is not a camera parameter here", 4}),
     [](const auto& info) { return info.param.label; });
+
+TEST(RigFile, NotAMapAndUnequalSizes) {
+  LoadTestPlugins();
+  testing::TempDir tmp;
+  std::ofstream(tmp / "list.yaml") << "- 1\n- 2\n";
+  try {
+    LoadStereoRig(tmp / "list.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("a rig file must be a map with image_size, left, right, T_right_left"),
+              std::string::npos) << e.what();
+  }
+  StereoRig rig = LoadStereoRig();
+  Value p = rig.right().ToValue();
+  p.Erase("model");
+  p.Set("width", Value(static_cast<int64_t>(640)));
+  p.Set("height", Value(static_cast<int64_t>(480)));
+  StereoRig odd(rig.left().Clone(), Registry::Default().Create<CameraModel>("radial2", p), rig.T_right_left());
+  try {
+    SaveStereoRig(tmp / "odd.yaml", odd, false);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("different image sizes"), std::string::npos) << e.what();
+  }
+}
 
 TEST(RigFile, UnknownEmbeddedRigListsTheEmbeddedOnes) {
   LoadTestPlugins();

@@ -245,6 +245,32 @@ TEST(HeadEyeCli, SetupEyeToHandSolvesTheFixedCamera) {
   EXPECT_LT(ComparePoses(eih.T_head_cam, JsonTransform(out.At("T_hand_pattern"))).translation_mm, 1e-6);
 }
 
+TEST(HeadEyeCli, NearlyParallelAxesGiveAResultAndALoudWarning) {
+  TempDir dir;
+  const auto base = testing::MakeSyntheticHeadEye({});
+  std::vector<HeadEyeSample> s;
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Vector3d axis = (Eigen::Vector3d(0, 0, 1) + 0.01 * (i % 2) * Eigen::Vector3d(1, 0, 0)).normalized();
+    HeadEyeSample smp;
+    smp.T_base_head = MakeTransform(RotationFromAxisAngle(RadFromDeg(25.0 * i) * axis), Eigen::Vector3d(i * 10, 0, 0));
+    smp.T_cam_pattern = base.T_head_cam.inverse() * smp.T_base_head.inverse() * base.T_base_pattern;
+    s.push_back(smp);
+  }
+  Write(dir / "d.yaml", DatasetText(s));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml") + " --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ParseJson(r.out).At("status").AsString(), "degenerate");
+  EXPECT_NE(r.err.find("WARNING: the motions' rotation axes span only"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, UnknownSetupInFileIsAConfigError) {
+  TempDir dir;
+  Write(dir / "d.yaml", DatasetText(testing::MakeSyntheticHeadEye({}).samples, "units: mm\nsetup: sideways\n"));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml")));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("unknown setup \"sideways\""), std::string::npos) << r.err;
+}
+
 // --- Real data ----------------------------------------------------------------
 
 // MoveIt Calibration's solver test (BSD, copied into tests/data/moveit): 50

@@ -155,6 +155,7 @@ TEST_F(MeasureCli, MalformedOptionsAreUsageErrors) {
   EXPECT_NE(r.err.find("give --left"), std::string::npos) << r.err;
   r = RunCli("measure rectangle --corners '1,2;3,4;5,6;7,8' --left " + Q("L.png"));
   EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--corners replaces detection"), std::string::npos) << r.err;
   r = RunCli("measure rectangle --right-corners '1,2;3,4;5,6;7,8' --left " + Q("L.png"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--right-corners needs --corners"), std::string::npos) << r.err;
@@ -186,6 +187,10 @@ TEST_F(MeasureCli, BatchPairsOneJsonLineEachPlusSummary) {
   EXPECT_EQ(s.At("pairs").AsInt(), 3);
   EXPECT_EQ(s.At("found").AsInt(), 2);
   EXPECT_EQ(s.At("failed").AsInt(), 1);
+  std::ofstream(dir_ / "empty.txt") << "# nothing\n\n";
+  const CliResult e = RunCli("measure rectangle --pairs " + Q("empty.txt"));
+  EXPECT_EQ(e.exit_code, 4);
+  EXPECT_NE(e.err.find("has no pairs"), std::string::npos) << e.err;
   std::ofstream(dir_ / "bad.txt") << "onlyone.png\n";
   const CliResult b = RunCli("measure rectangle --pairs " + Q("bad.txt"));
   EXPECT_EQ(b.exit_code, 4);

@@ -64,10 +64,44 @@ TEST(ColorMarks, AngleRangeAndNoBlobMessage) {
   EXPECT_NE(Detector("color_marks")->Detect(grey, nullptr).message.find("3-channel"), std::string::npos);
 }
 
-TEST(ColorMarks, BadColourParameterIsAConfigError) {
+TEST(ColorMarks, BadColourParametersAreConfigErrors) {
+  auto expect_config_error = [](Value p, const std::string& what) {
+    try {
+      Detector("color_marks", p);
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ExitCode::kConfig);
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
   Value p = Value::Map();
   p.Set("color", "custom");
-  EXPECT_THROW(Detector("color_marks", p), Error);
+  expect_config_error(p, "custom needs hue_deg");
+  p = Value::Map();
+  p.Set("hue_deg", Value::List({Value(10.0), Value(400.0)}));
+  expect_config_error(p, "hue_deg must be [lo, hi]");
+  p = Value::Map();
+  p.Set("sat_min", 300);
+  expect_config_error(p, "sat_min must be 0-255");
+  p = Value::Map();
+  p.Set("val_min", -1);
+  expect_config_error(p, "val_min must be 0-255");
+}
+
+TEST(RectVertices, TwoHiddenCornersAreRejected) {
+  const auto cam = ChapterLeft();
+  SceneSpec spec;
+  MarkSpec m;
+  m.T_cam_rect = MarkPose(800, RadFromDeg(20), RadFromDeg(30), RadFromDeg(5));
+  spec.marks = {m};
+  spec.clutter = false;
+  const auto truth = TrueCorners(*cam, m.T_cam_rect, 100, 100);
+  cv::Mat img = RenderMarkScene(*cam, spec);
+  for (int i : {0, 2})
+    cv::circle(img, cv::Point(int(truth[i].x()), int(truth[i].y())), 14, cv::Scalar(120, 125, 130), cv::FILLED);
+  const Features f = Detector("rect_vertices")->Detect(ToImage(img), cam.get());
+  EXPECT_TRUE(f.quads.empty());
+  EXPECT_NE(f.message.find("corners hidden"), std::string::npos) << f.message;
 }
 
 struct PoseCase {

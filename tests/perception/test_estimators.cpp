@@ -202,6 +202,17 @@ TEST(PoseEstimators, FlagsAndAlternatives) {
   EXPECT_GT(RotationDistance(far.T_cam_rect.linear(), far.alternative->linear()), RadFromDeg(5));
 }
 
+TEST(PoseEstimators, BadParameterIsAConfigError) {
+  Value p = Value::Map();
+  p.Set("pixel_sigma", 0.0);
+  try {
+    PerceptionRegistry().Create<PoseEstimator>("shape_constraint", p);
+    ADD_FAILURE() << "pixel_sigma 0 accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pixel_sigma must be > 0"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PoseEstimators, MissingInputsGiveMessagesNotCrashes) {
   Rig rig;
   RectangleObservation obs = Observe(rig, MarkPose(900, 0.3, 0.2), 100, 100);

@@ -314,6 +314,35 @@ TEST(Renderer, NearestSurfaceWinsAndBackgroundElsewhere) {
   EXPECT_EQ(At(img, 1, 1), 0);              // nothing: background
 }
 
+TEST(Renderer, MotionBlurSmearsEdges) {
+  TestPinhole cam(120, 90, 100, 60, 45);
+  const RayTable table = RayTable::Build(cam, 4);
+  Scene s;
+  s.light.ambient = 1.0;
+  s.light.diffuse = 0.0;
+  s.AddRect("wall", MakeTransform(Eigen::Matrix3d::Identity(), {0, 0, 1000}), 5000, 5000,
+            Material::Solid({0.1f, 0.1f, 0.1f}));
+  s.AddRect("bar", MakeTransform(Eigen::Matrix3d::Identity(), {0, 0, 999}), 50, 2000,
+            Material::Solid({0.9f, 0.9f, 0.9f}));
+  RenderOptions opt;
+  opt.grayscale = true;
+  const Transform T0 = Transform::Identity();
+  Transform T1 = T0;
+  T1.translation().x() = 100;  // the camera moves 10 px sideways during the exposure
+  auto mid_tones = [](const Image& img) {
+    int n = 0;
+    for (int u = 0; u < img.width; ++u) n += img.row(45)[u] > 40 && img.row(45)[u] < 215;
+    return n;
+  };
+  const Image sharp = Render(s, table, T0, opt);
+  opt.blur_steps = 9;
+  const Image blurred = Render(s, table, T0, opt, &T1);
+  // Sharp: only the anti-aliased edge pixels are mid-grey (≤ 2 per edge);
+  // blurred: ramps about 10 px wide on both sides of the bar.
+  EXPECT_LE(mid_tones(sharp), 4);
+  EXPECT_GE(mid_tones(blurred), 14);
+}
+
 TEST(Renderer, RejectsBadSampleCount) {
   TestPinhole cam(8, 8, 10, 4, 4);
   try {

@@ -278,6 +278,48 @@ TEST(SimBackend, GraspingAHandleAndTurningTheValve) {
   EXPECT_FALSE(sim.Truth()->flags.at("grasped_left"));
 }
 
+TEST(SimBackend, ClosingBesideTheHandleDoesNotGrasp) {
+  LoadPluginsOrSkip();
+  SimBackend sim(ParseSimScenario(NearValve(650, false)), 0);
+  const int arm = 0;
+  // 30 mm off the handle axis across the closing direction (tolerance 10 mm):
+  // the fingers close on nothing. (Off along the closing direction, a finger
+  // would push the handle, and with it the wheel, into the grasp.)
+  Transform T_off = sim.Truth()->T_world.at("handle_0_grasp");
+  T_off.translation() += sim.Truth()->T_world.at("valve").linear().col(0) * 30;
+  Transform T_pre = T_off;
+  T_pre.translation() += sim.Truth()->T_world.at("valve").linear().col(2) * 80;
+  Eigen::VectorXd q = IkTo(sim, arm, T_pre, sim.Observe().arms[arm].q);
+  DriveArm(sim, arm, q, 3.0, GripperCommand::kOpen);
+  q = IkTo(sim, arm, T_off, q);
+  DriveArm(sim, arm, q, 2.0);
+  DriveArm(sim, arm, q, 1.0, GripperCommand::kClose);
+  EXPECT_FALSE(sim.Truth()->flags.at("grasped_left"));
+  EXPECT_NEAR(sim.Observe().arms[arm].gripper_opening_mm, 0.0, 1e-9);
+  EXPECT_TRUE(sim.Observe().arms[arm].gripper_closed);
+}
+
+TEST(SimBackend, OdometryDriftScalesReportedDistance) {
+  LoadPluginsOrSkip();
+  Value doc = NearValve(3000, false);
+  Value robot = doc.At("robot");
+  Value base = robot.At("base");
+  base.Set("odometry_drift", 0.05);
+  robot.Set("base", base);
+  doc.Set("robot", robot);
+  SimBackend sim(ParseSimScenario(doc), 0);
+  const Eigen::Vector3d start = sim.Observe().base_pose;
+  Command c = Command::Zero(6);
+  c.base_velocity = Eigen::Vector3d(300, 0, 0);
+  sim.Apply(c);
+  for (int k = 0; k < 200; ++k) sim.Advance(0.01);
+  const double reported = (sim.Observe().base_pose - start).head<2>().norm();
+  const GroundTruth t = *sim.Truth();
+  const double truth = (Eigen::Vector2d(t.scalars.at("base_x"), t.scalars.at("base_y")) - start.head<2>()).norm();
+  EXPECT_GT(truth, 400);
+  EXPECT_NEAR(reported / truth, 1.05, 1e-9);
+}
+
 TEST(SimBackend, PressingOnTheWheelGivesSpringForce) {
   LoadPluginsOrSkip();
   SimBackend sim(ParseSimScenario(NearValve(560, false)), 0);

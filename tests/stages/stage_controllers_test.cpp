@@ -209,7 +209,7 @@ TEST(CoarseAlignStage, BodyThenArmsConvergeToThePreGraspPoses) {
 
 TEST(CoarseAlignStage, EndsEarlyWhenTheWristCameraSeesTheGreenMark) {
   StageHarness h("coarse_align", Params("{quad_detector_params: {color: red}, wrist_detector_params: {color: green},"
-                                        " standoff_mm: 700, green_area_px: 500, green_near_mm: 40}"));
+                                        " standoff_mm: 700, green_area_px: 500, green_near_mm: 40, green_near_rad: 0.2}"));
   h.SetTask(ValveTask());
   h.world.T_world_rect = MarkFacingRobot({1500, 0, 100});
   // Green marks 140 mm behind the pre-grasp poses' origins (as the valve's handles).

@@ -33,7 +33,7 @@ double Condition(const Eigen::MatrixXd& A) {
 }
 
 std::string Fmt(const char* fmt, double a, double b = 0, double c = 0) {
-  char buf[256];
+  char buf[512];
   std::snprintf(buf, sizeof buf, fmt, a, b, c);
   return buf;
 }

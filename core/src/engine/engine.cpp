@@ -198,7 +198,9 @@ void Engine::EnterCurrentStage(const std::string& why) {
   e.stage = spec.name;
   e.message = why;
   bus_.Publish(e);
-  controllers_[scheduler_->current_index()]->Enter(context_);
+  StageController& c = *controllers_[scheduler_->current_index()];
+  backend_->SetActiveCameras(c.RequiredCameras());
+  c.Enter(context_);
 }
 
 void Engine::Finish(EngineState state, const std::string& message) {

@@ -14,6 +14,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vgrasp/math/rigid_transform.h"
 #include "vgrasp/plugin/component.h"
@@ -52,6 +53,9 @@ class StageController : public Component {
   ~StageController() override;
   virtual void Enter(StageContext& context) = 0;
   virtual StageOutput Step(StageContext& context, const Observation& obs) = 0;
+  // Cameras this stage reads ("head_left", "wrist_right", ...; empty = all). The
+  // engine passes them to RobotBackend::SetActiveCameras when the stage starts.
+  virtual std::vector<std::string> RequiredCameras() const { return {}; }
   // Called when the stage is left (done, fallback, abort). Default: nothing.
   virtual void Leave(StageContext& /*context*/) {}
 };

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vgrasp/clock.h"
 #include "vgrasp/io/value.h"
@@ -42,6 +43,10 @@ class RobotBackend : public Component {
   virtual Clock& clock() = 0;
 
   virtual std::optional<GroundTruth> Truth() const { return std::nullopt; }
+
+  // Hint from the engine: only these cameras are needed from now on (empty = all),
+  // so a simulator may skip rendering the others. Default: ignored.
+  virtual void SetActiveCameras(const std::vector<std::string>& /*cameras*/) {}
 };
 
 }  // namespace vgrasp
