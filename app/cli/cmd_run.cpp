@@ -34,6 +34,7 @@ int RunRun(const RunOptions& opts, const Context& ctx) {
   o.force = ctx.force;
   o.progress = true;
   o.progress_stdout = !ctx.json;
+  o.abort_on_interrupt = true;
   const TaskRunResult r = RunTask(scenario, o);
   if (ctx.json) {
     PrintJson(r.json);

@@ -1,6 +1,8 @@
 #include "run_task.h"
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -53,6 +55,22 @@ class RealtimePacer : public EventSubscriber {
   double start_sim_ = 0;
 };
 
+// Ctrl-C: the handler only sets a flag; a subscriber turns it into Engine::Abort
+// on the engine's thread (the next cycle then commands zero).
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnInterrupt(int) { g_interrupted = true; }
+
+class InterruptAbort : public EventSubscriber {
+ public:
+  explicit InterruptAbort(Engine* engine) : engine_(engine) {}
+  void OnEvent(const Event& e) override {
+    if (e.type == EventType::kTelemetry && g_interrupted.exchange(false)) engine_->Abort("interrupted (SIGINT)");
+  }
+
+ private:
+  Engine* engine_;
+};
+
 Value OptionalNumber(const std::optional<double>& v) { return v ? Value(*v) : Value(); }
 
 }  // namespace
@@ -95,6 +113,10 @@ TaskRunResult RunTask(const Value& scenario, const TaskRunOptions& options) {
     engine.bus().Subscribe(recorder);
   }
   if (options.realtime) engine.bus().Subscribe(std::make_shared<RealtimePacer>());
+  if (options.abort_on_interrupt) {
+    std::signal(SIGINT, OnInterrupt);
+    engine.bus().Subscribe(std::make_shared<InterruptAbort>(&engine));
+  }
 
   TaskRunResult r;
   r.summary = engine.Run();

@@ -23,6 +23,7 @@ struct TaskRunOptions {
   bool force = false;
   bool progress = false;    // one line per stage change on stderr
   bool progress_stdout = false;
+  bool abort_on_interrupt = false;  // Ctrl-C aborts the run safely (exit 7)
 };
 
 struct TaskRunResult {

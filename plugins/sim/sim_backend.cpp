@@ -350,11 +350,11 @@ void SimBackend::UpdateContacts(double h) {
     if (grasped_[i] >= 0) {
       const Eigen::Vector3d p_attach = T_world_handle(grasped_[i]) * grasp_point_in_handle_[i];
       const Eigen::Vector3d stretch = p_attach - T_wh.translation();
-      if (stretch.norm() > 40) {
+      if (stretch.norm() > v.grasp_slip_distance) {
         grasped_[i] = -1;  // the grasp slips
         ++slips_;
       } else {
-        const Eigen::Vector3d Fg = v.contact_stiffness * 5 * stretch;  // grasp is stiffer than a touch
+        const Eigen::Vector3d Fg = v.grasp_stiffness * stretch;
         F += Fg;
         torque += axis.dot((p_attach - centre).cross(-Fg));
       }

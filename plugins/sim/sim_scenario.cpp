@@ -170,7 +170,8 @@ void ReadValve(const Value& v, Reader& r, ValveSpec& s) {
   r.CheckKeys(v, {"pose", "wheel_radius", "mark_size", "mark_color", "mark_border_color",
                   "mark_standoff", "handle_radius", "handle_length", "handle_offset", "green_size",
                   "green_color", "wheel_color", "body_color", "initial_angle_deg", "static_friction",
-                  "viscous_friction", "contact_stiffness", "contact_damping", "mount"});
+                  "viscous_friction", "contact_stiffness", "contact_damping", "grasp_stiffness",
+                  "grasp_slip_distance", "mount"});
   r.Try([&] { s.T_world_valve = ReadPose(v.At("pose")); });
   r.Try([&] {
     s.wheel_radius = v.GetDouble("wheel_radius", s.wheel_radius);
@@ -198,6 +199,10 @@ void ReadValve(const Value& v, Reader& r, ValveSpec& s) {
     s.viscous_friction = v.GetDouble("viscous_friction", s.viscous_friction);
     s.contact_stiffness = v.GetDouble("contact_stiffness", s.contact_stiffness);
     s.contact_damping = v.GetDouble("contact_damping", s.contact_damping);
+    s.grasp_stiffness = v.GetDouble("grasp_stiffness", s.grasp_stiffness);
+    s.grasp_slip_distance = v.GetDouble("grasp_slip_distance", s.grasp_slip_distance);
+    if (!(s.grasp_stiffness > 0 && s.contact_stiffness > 0))
+      v.Fail("contact_stiffness and grasp_stiffness must be positive (N/mm)");
     s.mount = v.GetString("mount", s.mount);
     if (s.mount != "stand" && s.mount != "wall") v.At("mount").Fail("mount must be 'stand' or 'wall'");
     if (!(s.viscous_friction > 0)) v.At("viscous_friction").Fail("viscous_friction must be positive");

@@ -70,6 +70,8 @@ struct ValveSpec {
   double viscous_friction = 3000;              // N·mm·s/rad
   double contact_stiffness = 2.0;              // N/mm (spring of the contact / grasp)
   double contact_damping = 0.02;               // N·s/mm
+  double grasp_stiffness = 10.0;               // N/mm, spring tying a held handle to the hand
+  double grasp_slip_distance = 40;             // mm of stretch at which the grasp slips
   std::string mount = "stand";                 // stand | wall
 };
 

@@ -140,6 +140,8 @@ world:
     viscous_friction: 3000         # N mm s / rad
     contact_stiffness: 2.0         # N / mm
     contact_damping: 0.02          # N s / mm
+    grasp_stiffness: 10.0          # N / mm, a held handle is tied to the hand by this spring
+    grasp_slip_distance: 40        # mm of stretch at which the grasp slips
   distractors:
     - {name: crate, shape: box, pose: {xyz: [2700, 3900, 300], rpy_deg: [0, 0, 25]}, size: [600, 600, 600],
        color: [0.55, 0.38, 0.2], texture: noise, texture_scale: 120, texture_amplitude: 0.3}
@@ -215,7 +217,7 @@ task:
     - name: grasp
       controller: grasp
       timeout_s: 60
-      params: {turn_angle_deg: 90, max_advance_mm: 110}
+      params: {turn_angle_deg: 15, max_advance_mm: 110}
   # Desired wrist features f* = (u, v, s, θ) of the green marks at the taught
   # pre-grasp poses (teach-by-showing: `vgrasp teach --out f_star.yaml`).
   f_star:

@@ -2,7 +2,11 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
+#include <map>
+#include <set>
+
 #include "test_util.h"
+#include "vgrasp/plugin/component.h"
 #include "vgrasp/io/yaml.h"
 
 namespace vgrasp {
@@ -32,13 +36,27 @@ TEST(CliPlugins, JsonListsComponentsWithParameterDocs) {
   EXPECT_TRUE(found) << r.out;
 }
 
-TEST(CliPlugins, EveryExistingKindHasARealComponent) {
-  // The in-tree plugins (found next to the executable) provide real components;
-  // kinds not implemented yet are allowed to be empty, but nothing may fail to load.
+TEST(CliPlugins, EveryKindHasItsRealComponents) {
+  // The in-tree plugins (found next to the executable) provide real components
+  // of every kind; these are the ones the chapter's method needs.
   const auto r = RunCli("plugins --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Value v = ParseJson(r.out);
-  EXPECT_GE(v.At("plugins").size(), 1u) << "no in-tree plugins found";
+  std::map<std::string, std::set<std::string>> by_kind;
+  for (const Value& c : v.At("components").items())
+    by_kind[c.At("kind").AsString()].insert(c.At("name").AsString());
+  const std::map<std::string, std::vector<std::string>> expected = {
+      {"camera_model", {"radial2", "opencv", "pinhole"}},
+      {"camera_calibrator", {"ceres_ba"}},
+      {"head_eye_calibrator", {"shen2007", "refined", "tsai_lenz", "park_martin", "horaud", "andreff", "daniilidis"}},
+      {"feature_detector", {"color_marks", "rect_vertices"}},
+      {"pose_estimator", {"shape_constraint", "shape_constraint_stereo", "stereo_triangulation", "ippe"}},
+      {"stage_controller", {"search", "approach", "coarse_align", "precise_align", "grasp"}},
+      {"robot_backend", {"sim"}},
+  };
+  for (const auto& [kind, names] : expected)
+    for (const auto& name : names) EXPECT_TRUE(by_kind[kind].count(name)) << kind << "/" << name << " missing";
+  EXPECT_EQ(by_kind.size(), AllComponentKinds().size());
 }
 
 TEST(CliPlugins, LoadErrorExitsWithPluginCode) {

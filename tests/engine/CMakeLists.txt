@@ -1,3 +1,5 @@
 vgrasp_add_test(engine_safety_test SOURCES safety_layer_test.cpp)
 vgrasp_add_test(engine_scheduler_test SOURCES scheduler_test.cpp)
 vgrasp_add_test(engine_engine_test SOURCES engine_test.cpp)
+vgrasp_add_test(engine_cli_test SOURCES cli_test.cpp)
+add_dependencies(engine_cli_test stages sim perception camera_models)

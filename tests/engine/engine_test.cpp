@@ -4,6 +4,7 @@
 // abort safely naming the plugin, thread-safe commands, the recorder.
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <random>
 #include <thread>
 
@@ -25,6 +26,7 @@ class FakeStage : public StageController {
  public:
   explicit FakeStage(const Value& p) : p_(p) {}
   void Enter(StageContext&) override { ++enters; }
+  std::vector<std::string> RequiredCameras() const override { return {p_.GetString("camera", "head_left")}; }
   StageOutput Step(StageContext& ctx, const Observation&) override {
     StageOutput out;
     if (p_.GetBool("throw", false)) throw std::runtime_error("boom");
@@ -289,6 +291,55 @@ TEST(Engine, ThreadSafeCommandsPauseStepAbort) {
   engine.Reset(2);
   EXPECT_EQ(engine.state(), EngineState::kIdle);
   EXPECT_EQ(rig.backend->state().base_pose, Eigen::Vector3d::Zero());
+}
+
+TEST(Engine, TellsTheBackendWhichCamerasEachStageNeeds) {
+  Rig rig = MakeEngine(R"(
+- {name: a, controller: fake, params: {duration_s: 0.1, camera: head_left}}
+- {name: b, controller: fake, params: {duration_s: 0.1, camera: wrist_right}}
+)");
+  rig.engine->Run();
+  ASSERT_EQ(rig.backend->active_cameras.size(), 2u);
+  EXPECT_EQ(rig.backend->active_cameras[0], std::vector<std::string>{"head_left"});
+  EXPECT_EQ(rig.backend->active_cameras[1], std::vector<std::string>{"wrist_right"});
+}
+
+TEST(ResolveHandTwist, ReproducesTheTwistAwayFromSingularities) {
+  const RobotModel model = FakeModel();
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0, 1);
+  int checked = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::VectorXd q = testing::FakeArmStart();
+    for (int j = 0; j < 6; ++j) q[j] += 0.3 * n(rng);
+    const Eigen::MatrixXd J = model.arms[0].Jacobian(q);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+    if (svd.singularValues().minCoeff() < 0.2) continue;  // near-singular: damping dominates
+    Twist xi;
+    xi << 20 * n(rng), 20 * n(rng), 20 * n(rng), 0.1 * n(rng), 0.1 * n(rng), 0.1 * n(rng);
+    const Eigen::VectorXd q_dot = ResolveHandTwist(model.arms[0], q, xi);
+    const Twist got = J * q_dot;
+    // DLS with 8 mm damping: a few percent of the twist at σ_min ≥ 0.2 (rad rows × 400).
+    EXPECT_LT((got - xi).head<3>().norm(), 0.05 * xi.head<3>().norm() + 0.5) << trial;
+    EXPECT_LT((got - xi).tail<3>().norm(), 0.05 * xi.tail<3>().norm() + 2e-3) << trial;
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+}
+
+TEST(ResolveHandTwist, LeavesAJointAtItsLimitAlone) {
+  const RobotModel model = FakeModel();
+  Eigen::VectorXd q = testing::FakeArmStart();
+  Twist xi;
+  xi << 0, 0, 0, 0, 0, 0.3;
+  Eigen::VectorXd free_q_dot = ResolveHandTwist(model.arms[0], q, xi);
+  int j = 0;
+  free_q_dot.cwiseAbs().maxCoeff(&j);
+  // Put that joint at the limit it is driven towards: it must not be asked to go on.
+  q[j] = free_q_dot[j] > 0 ? model.arms[0].links()[j].q_max : model.arms[0].links()[j].q_min;
+  const Eigen::VectorXd q_dot = ResolveHandTwist(model.arms[0], q, xi);
+  EXPECT_EQ(q_dot[j], 0.0);
+  EXPECT_GT(q_dot.norm(), 0.0);  // the others take over
 }
 
 TEST(Recorder, WritesJsonLinesAndReadsThemBack) {

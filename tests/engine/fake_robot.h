@@ -82,8 +82,10 @@ class FakeBackend : public RobotBackend {
     clock_.Advance(dt);
   }
   Clock& clock() override { return clock_; }
+  void SetActiveCameras(const std::vector<std::string>& cameras) override { active_cameras.push_back(cameras); }
 
   Observation& state() { return obs_; }
+  std::vector<std::vector<std::string>> active_cameras;
   std::vector<Command> applied;
   int observe_calls = 0;
   bool throw_on_observe = false;

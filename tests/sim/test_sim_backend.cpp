@@ -382,6 +382,68 @@ TEST(SimScenario, ErrorsNameKeyAndLine) {
   EXPECT_THROW(sim::SimBackend(ParseSimScenario(NearValve(1000, false)), 0).RenderCamera("nose"), Error);
 }
 
+// Sets a dotted path ("world.valve.mount") in a copy of `doc`.
+Value WithPath(Value doc, const std::string& path, const Value& v) {
+  const size_t dot = path.find('.');
+  if (dot == std::string::npos) {
+    doc.Set(path, v);
+    return doc;
+  }
+  const std::string head = path.substr(0, dot);
+  const Value child = doc.Find(head) ? doc.At(head) : Value::Map();
+  doc.Set(head, WithPath(child, path.substr(dot + 1), v));
+  return doc;
+}
+
+TEST(SimScenario, EveryErrorMessage) {
+  LoadPluginsOrSkip();
+  const Value doc = DefaultScenario();
+  struct Case {
+    std::string path, yaml, expected;
+  };
+  const std::vector<Case> cases = {
+      {"world.valve.mount", "ceiling", "mount must be 'stand' or 'wall'"},
+      {"world.valve.viscous_friction", "0", "viscous_friction must be positive"},
+      {"world.valve.grasp_stiffness", "-1", "grasp_stiffness must be positive"},
+      {"world.valve.handle_offset", "300", "handles (handle_offset + handle_radius) must lie on the wheel"},
+      {"world.valve.mark_size", "[180, 180]", "must fit between the handles"},
+      {"world.valve.mark_size", "[100]", "mark_size: [width, height]"},
+      {"world.valve.green_size", "[0, 10]", "green_size: [length, width]"},
+      {"world.valve.mark_color", "[2, 0, 0]", "colour components must be in 0..1"},
+      {"world.floor", "{texture: marble}", "texture must be solid, checker or noise"},
+      {"world.distractors", "[{shape: cone, pose: {xyz: [0, 0, 0]}, size: [1, 1, 1]}]", "shape must be box, cylinder or sphere"},
+      {"world.distractors", "[{shape: box, pose: {xyz: [0, 0, 0], rot: [1]}, size: [1, 1, 1]}]", "unknown pose key 'rot'"},
+      {"world.distractors", "[{shape: box, pose: 5, size: [1, 1, 1]}]", "a pose is a 4x4 matrix or {xyz"},
+      {"world.boards", "[{pose: {xyz: [0, 0, 0]}, rows: 1}]", "a board needs rows, cols >= 2"},
+      {"sim.physics_substeps", "0", "physics_substeps must be >= 1"},
+      {"sim.cameras", "[head_left, nose]", "unknown camera 'nose'"},
+      {"sim.render.antialias_samples", "3", "antialias_samples must be 1, 4, 8 or 16"},
+      {"sim.render.noise_sigma", "-1", "noise_sigma must be >= 0"},
+      {"sim.render.exposure", "0", "exposure must be positive"},
+      {"robot.base.v_max", "-5", "base velocity and acceleration limits must be positive"},
+      {"robot.neck_q0_deg", "[0]", "neck_q0_deg: [yaw, pitch]"},
+      {"robot.arm_q0_deg.left", "[0, 0, 0]", "one angle per arm joint"},
+      {"robot.arm_q0_deg.left", "[0, 0, 90, 0, 0, 0]", "initial arm pose outside the joint limits"},
+      {"robot.neck.links", "[{d: 100}]", "the neck must have 2 joints"},
+      {"robot.neck.links", "[{d: 100, q_dot_max: 0}, {a: 1}]", "q_dot_max must be positive"},
+      {"robot.neck.links", "[{alpha: 1, alpha_deg: 2}, {a: 1}]", "give either 'alpha' (rad) or 'alpha_deg', not both"},
+      {"robot.neck.links", "[]", "'links' must be a non-empty list"},
+      {"robot.neck.joints", "2", "unknown key 'joints'"},
+      {"robot.nose", "1", "unknown key 'nose'"},
+  };
+  for (const auto& c : cases) {
+    const Value bad = WithPath(doc, c.path, ParseYaml(c.yaml, "case.yaml"));
+    try {
+      ParseSimScenario(bad);
+      ADD_FAILURE() << c.path << " = " << c.yaml << ": no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ExitCode::kConfig) << c.path;
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos)
+          << c.path << " = " << c.yaml << " gave: " << e.what();
+    }
+  }
+}
+
 TEST(SimScenario, BoardsAreRenderedAsCheckerboards) {
   LoadPluginsOrSkip();
   Value doc = NearValve(3000, true);

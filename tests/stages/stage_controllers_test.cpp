@@ -68,6 +68,25 @@ TEST(SearchStage, FindsAMarkBehindTheRobot) {
   EXPECT_NE(std::abs(h.base_pose().z()), 0);  // it had to turn the body
 }
 
+TEST(SearchStage, IgnoresARedThingTooLargeToBeTheMark) {
+  StageHarness h("search", Params("{detector_params: {color: red}}"));
+  h.SetTask(ParseYaml("{target: {mark_size_mm: [100, 100]}}"));
+  // A 400 × 300 mm red face straight ahead at 3 m; the real mark behind the robot.
+  h.world.red_distractors.push_back({MarkFacingRobot({3000, 0, 150}), Eigen::Vector2d(400, 300)});
+  h.world.T_world_rect = MarkFacingRobot({-3000, 1500, 150});
+  h.Enter();
+  const StageOutput out = h.RunUntilDone(120);
+  ASSERT_EQ(out.status.state, StageState::kDone) << out.status.reason;
+  // It ended facing the real mark, not the box: the mark is in front of the left camera.
+  const Transform T_world_cam = h.T_world_base() * h.ctx().frames().T_base("head_left");
+  const Eigen::Vector3d p_cam = T_world_cam.inverse() * Eigen::Vector3d(-3000, 1500, 150);
+  EXPECT_GT(p_cam.z(), 0);
+  const double off_axis = std::atan2(p_cam.head<2>().norm(), p_cam.z());
+  EXPECT_LT(off_axis, 0.45);  // within the 768 px / f = 800 px field of view (±0.45 rad)
+  ASSERT_TRUE(h.ctx().errors().Has("mark_area_mm2"));
+  EXPECT_NEAR(h.ctx().errors().At("mark_area_mm2").AsDouble(), 10000, 3000);  // mark-sized, not 120 000
+}
+
 TEST(SearchStage, EndsAtOnceWhenTheMarkIsInViewOfBothCameras) {
   StageHarness h("search", Params("{detector_params: {color: red}, confirm_frames: 2}"));
   h.world.T_world_rect = MarkFacingRobot({4000, 0, 150});

@@ -59,6 +59,8 @@ struct World {
   std::array<Transform, 2> T_world_green;
   double green_w = 80, green_h = 40;
   bool red_visible = true, green_visible = true;
+  // Other red things (not the mark): pose and size (mm).
+  std::vector<std::pair<Transform, Eigen::Vector2d>> red_distractors;
   // Filled each cycle: camera model → pose of that camera in world (truth).
   std::map<const CameraModel*, Transform> T_world_cam;
   double pixel_noise = 0;
@@ -79,12 +81,15 @@ class FakeMarks : public FeatureDetector {
     if (it == w_->T_world_cam.end()) return f;
     const bool wrist = camera->width() == 640;
     if (green_ != wrist && green_) return f;  // green marks: wrist cameras only
-    const int n_marks = green_ ? 2 : 1;
+    const int n_marks = green_ ? 2 : 1 + static_cast<int>(w_->red_distractors.size());
     std::normal_distribution<double> noise(0, w_->pixel_noise);
     for (int m = 0; m < n_marks; ++m) {
-      if (green_ ? !w_->green_visible : !w_->red_visible) continue;
-      const Transform T_world_mark = green_ ? w_->T_world_green[m] : w_->T_world_rect;
-      const auto corners = RectCorners(green_ ? w_->green_w : w_->rect_w, green_ ? w_->green_h : w_->rect_h);
+      const bool distractor = !green_ && m >= 1;
+      if (!distractor && (green_ ? !w_->green_visible : !w_->red_visible)) continue;
+      const Transform T_world_mark = green_ ? w_->T_world_green[m]
+                                     : distractor ? w_->red_distractors[m - 1].first : w_->T_world_rect;
+      const auto corners = distractor ? RectCorners(w_->red_distractors[m - 1].second.x(), w_->red_distractors[m - 1].second.y())
+                                      : RectCorners(green_ ? w_->green_w : w_->rect_w, green_ ? w_->green_h : w_->rect_h);
       Quad q;
       bool ok = true;
       for (int k = 0; k < 4; ++k) {

@@ -217,6 +217,7 @@ bool MainWindow::OpenScenario(const std::string& scenario) {
     return false;
   }
   session_->SetSpeed(speed_->currentData().toDouble());
+  refocus_ = true;
   std::vector<StageRow> rows;
   for (const auto& s : session_->stages()) rows.push_back({s.name, s.controller});
   stages_->SetStages(rows);
@@ -313,6 +314,8 @@ void MainWindow::ApplyEvent(const SessionEvent& e) {
   switch (e.type) {
     case EventType::kStageEntered:
       current_stage_ = e.stage;
+      refocus_ = true;
+      last_features_ = Value::Map();
       stages_->SetState(e.stage, "active");
       stages_->SetLastTransition(QString::fromStdString("entered " + e.stage + " (" + e.message + ")"));
       Log(QString::fromStdString("stage " + e.stage + " entered: " + e.message), e.time_s);
@@ -355,7 +358,10 @@ void MainWindow::ApplySnapshot(const Snapshot& snap) {
   for (auto* view : cameras_) {
     Overlay ov;
     const std::string cam = view->name().toStdString();
-    if (const Value* f = snap.features.Find(cam)) {
+    // Features arrive only on cycles that processed a new frame: keep the last
+    // ones per camera until the stage changes.
+    if (const Value* fresh = snap.features.Find(cam)) last_features_.Set(cam, *fresh);
+    if (const Value* f = last_features_.Find(cam)) {
       if (const Value* quad = f->Find("quad")) {
         Overlay::Polygon poly;
         for (const Value& c : quad->items()) poly.points.emplace_back(c[0].AsDouble(), c[1].AsDouble());
@@ -461,6 +467,19 @@ void MainWindow::ApplySnapshot(const Snapshot& snap) {
     }
     valve.polylines.push_back(ring);
     scene_->SetLines("valve", valve);
+  }
+  // Frame the robot and the valve when a stage begins (or on the first snapshot),
+  // leaving the operator's own view alone in between.
+  if (refocus_) {
+    refocus_ = false;
+    Eigen::Vector3d center = T_world_base.translation();
+    double distance = 3500;
+    if (auto it = snap.T_world_true.find("valve"); it != snap.T_world_true.end()) {
+      const Eigen::Vector3d valve = it->second.translation();
+      center = 0.5 * (center + valve);
+      distance = std::max(2500.0, 1.3 * (valve - T_world_base.translation()).norm());
+    }
+    scene_->LookAt(center, distance);
   }
   scene_->Render();
 }

@@ -130,6 +130,16 @@ void SceneView::ResetCamera() {
   impl_->renderer->ResetCameraClippingRange();
 }
 
+void SceneView::LookAt(const Eigen::Vector3d& c, double distance) {
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  const Eigen::Vector3d dir = Eigen::Vector3d(-0.55, -0.65, 0.52).normalized();
+  const Eigen::Vector3d eye = c + distance * dir;
+  cam->SetFocalPoint(c.x(), c.y(), c.z());
+  cam->SetPosition(eye.x(), eye.y(), eye.z());
+  cam->SetViewUp(0, 0, 1);
+  impl_->renderer->ResetCameraClippingRange();
+}
+
 void SceneView::Render() { impl_->window->Render(); }
 
 int SceneView::frame_count() const { return static_cast<int>(impl_->frames.size()); }

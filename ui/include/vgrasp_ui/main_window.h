@@ -107,6 +107,8 @@ class MainWindow : public QMainWindow {
   std::vector<Value> replay_;  // recorded lines (replay mode)
   std::string replay_dir_;
   bool replaying_ = false;
+  bool refocus_ = true;
+  Value last_features_ = Value::Map();  // per camera, until the stage changes  // frame robot + valve at the next snapshot
 };
 
 }  // namespace vgrasp::ui

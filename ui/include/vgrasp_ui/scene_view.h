@@ -30,6 +30,8 @@ class SceneView : public QWidget {
   void RemoveFrame(const std::string& frame);
   bool HasFrame(const std::string& frame) const;
   void ResetCamera();
+  // Points the camera at `center` (world, mm) from `distance_mm` away, from behind-left-above.
+  void LookAt(const Eigen::Vector3d& center, double distance_mm);
   void Render();
   int frame_count() const;
 

@@ -93,8 +93,9 @@ class Engine {
   void Abort(const std::string& reason = "operator abort");
   void Reset(uint64_t seed);  // back to idle at the scenario's initial state
 
-  // Runs cycles until the task ends (or forever holding still after abort? no:
-  // returns once aborted, after the zero command was applied). Calls Start().
+  // Calls Start(), then runs cycles until the task ends (success, failure or
+  // abort; the ending cycle has already applied the zero command). While paused it
+  // waits, running one cycle per Step().
   RunSummary Run();
   // Exactly one control cycle (for tests and stepping). Returns false once the
   // task is over (then the cycle only applied a zero command).

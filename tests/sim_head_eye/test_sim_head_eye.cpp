@@ -1,0 +1,172 @@
+// `vgrasp simulate head-eye`: the whole head-eye chain on simulated images
+// (scenario `headeye`: the valve robot in front of a 9x6, 30 mm chessboard at
+// ~1.1 m), then `vgrasp calibrate head-eye --method refined` on the result,
+// compared with the simulator's truth; reproducibility; every user-facing error.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "test_util.h"
+#include "vgrasp/io/yaml.h"
+#include "vgrasp/math/rigid_transform.h"
+#include "vgrasp/math/rotation.h"
+
+namespace vgrasp {
+namespace {
+
+using testing::CliResult;
+using testing::RunCli;
+using testing::TempDir;
+
+std::string PluginArg() { return std::string(" --plugin-path ") + VGRASP_PLUGIN_DIR; }
+std::string Simulate(const std::string& args) { return "simulate head-eye" + PluginArg() + " " + args; }
+
+std::string Bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+// Error budget for N = 8 motions (9 poses), seed 7.
+// - Image noise: the renderer adds σ = 1.5 grey levels; the subpixel corners
+//   then reproject with 0.12–0.15 px rms in both images (measured, printed by
+//   the command), i.e. corner noise σ_px ≈ 0.14 px at Z ≈ 1.1 m, f ≈ 1100 px.
+// - Board pose from the stereo pair (54 corners): lateral σ ≈ σ_px·Z/(f·√54)
+//   ≈ 0.02 mm; depth, from the disparity over the B ≈ 93 mm baseline,
+//   σ_Z ≈ Z²·√2·σ_px/(f·B·√54) ≈ 0.3 mm; tilt ≈ depth noise of a corner
+//   (≈2.4 mm) over the board's ±70…120 mm lever arms and √54 corners, reduced
+//   by the monocular (perspective) constraints of both views. Measured against
+//   the truth over 10 seeds: 0.075° rms rotation, 0.13–0.15 mm rms translation.
+// - T_head_cam rotation: averaging 9 board orientations through the 2-DOF
+//   neck (motions 5–12°, axes in the yaw/pitch plane only) gives
+//   δθ_X ≈ 2·σ_θ/√9 ≈ 0.05°.
+// - T_head_cam translation: the pattern's position in the head is measured to
+//   ~0.1 mm, but t_X = p_head_pattern − R_X·p_cam_pattern, so it inherits
+//   δθ_X × Z ≈ 0.05° × 1100 mm ≈ 1 mm (mostly along head z, set by the pitch
+//   motions only).
+// Over seeds 1–10 the command + `refined` gave median 0.056° / 1.2 mm, max
+// 0.091° / 2.0 mm (docs/benchmarks.md); seed 7, used here, is the worst of the
+// ten in translation (0.056°, 2.04 mm), not a hand-picked easy case. Bounds
+// ≈ 3σ of the estimates above: 0.2° and 3 mm — both below the error of the CAD
+// value the scenario starts from (0.6°, 3.3 mm).
+constexpr double kMaxRotationDeg = 0.2;
+constexpr double kMaxTranslationMm = 3.0;
+
+TEST(SimulateHeadEyeCli, CalibrationOnSimulatedImagesRecoversTheTruth) {
+  TempDir dir;
+  const std::string out = dir / "set";
+  CliResult r = RunCli(Simulate("--motions 8 --seed 7 --out " + out + " --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Value summary = ParseJson(r.out);
+  EXPECT_EQ(summary.At("samples").AsInt(), 9);
+  // Corners are subpixel-accurate (noise σ ≈ 0.14 px; 0.5 px would mean a bad fit or order).
+  EXPECT_LT(summary.At("reprojection_rms_px").AsDouble(), 0.5);
+  // Board poses vs the truth: 5x the measured 0.075° / 0.15 mm rms.
+  EXPECT_LT(summary.At("T_cam_pattern_error").At("rms_rotation_deg").AsDouble(), 0.4);
+  EXPECT_LT(summary.At("T_cam_pattern_error").At("rms_translation_mm").AsDouble(), 0.75);
+
+  const Value truth = LoadYamlFile(out + "/truth.yaml");
+  EXPECT_EQ(truth.At("units").AsString(), "mm");
+  const Transform X_true = ReadTransform(truth.At("T_head_cam"));
+  const Transform believed = ReadTransform(truth.At("believed_T_head_cam"));
+  // The truth is the scenario's robot.T_head_cam, not the believed CAD value.
+  EXPECT_NEAR(X_true.translation().x(), 64.907, 1e-6);
+  EXPECT_GT(ComparePoses(X_true, believed).translation_mm, 3.0);
+
+  r = RunCli("calibrate head-eye" + PluginArg() + " --data " + out + "/dataset.yaml --method refined --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Value cal = ParseJson(r.out);
+  const Transform X = ReadTransform(cal.At("T_head_cam"));
+  const PoseDifference d = ComparePoses(X_true, X);
+  std::cout << "T_head_cam error: " << DegFromRad(d.rotation_rad) << " deg, " << d.translation_mm << " mm\n";
+  EXPECT_LT(DegFromRad(d.rotation_rad), kMaxRotationDeg);
+  EXPECT_LT(d.translation_mm, kMaxTranslationMm);
+  // The derived board pose agrees with the true one: ≈ δθ_X·Z + δt_X ≈ 2 mm typical.
+  const Transform P_true = ReadTransform(truth.At("T_base_pattern"));
+  const PoseDifference dp = ComparePoses(P_true, ReadTransform(cal.At("T_base_pattern")));
+  EXPECT_LT(DegFromRad(dp.rotation_rad), kMaxRotationDeg);
+  EXPECT_LT(dp.translation_mm, 2 * kMaxTranslationMm);
+}
+
+TEST(SimulateHeadEyeCli, SameSeedSameDataset) {
+  TempDir dir;
+  ASSERT_EQ(RunCli(Simulate("--motions 3 --seed 11 --out " + dir / "a")).exit_code, 0);
+  ASSERT_EQ(RunCli(Simulate("--motions 3 --seed 11 --out " + dir / "b")).exit_code, 0);
+  ASSERT_EQ(RunCli(Simulate("--motions 3 --seed 12 --out " + dir / "c")).exit_code, 0);
+  // The dataset records its own path in a comment; compare the samples.
+  auto samples = [](const std::string& folder) {
+    const std::string text = Bytes(folder + "/dataset.yaml");
+    return text.substr(text.find("samples:"));
+  };
+  EXPECT_FALSE(samples(dir / "a").empty());
+  EXPECT_EQ(samples(dir / "a"), samples(dir / "b"));
+  EXPECT_NE(samples(dir / "a"), samples(dir / "c"));
+  EXPECT_EQ(Bytes(dir / "a/truth.yaml"), Bytes(dir / "b/truth.yaml"));
+  // N+1 poses, all distinct.
+  const Value ds = LoadYamlFile(dir / "a/dataset.yaml");
+  ASSERT_EQ(ds.At("samples").size(), 4u);
+  for (size_t i = 0; i < 4; ++i)
+    for (size_t j = i + 1; j < 4; ++j)
+      EXPECT_GT(ComparePoses(ReadTransform(ds.At("samples")[i].At("T_base_head")),
+                             ReadTransform(ds.At("samples")[j].At("T_base_head")))
+                    .rotation_rad,
+                RadFromDeg(1.0));
+}
+
+TEST(SimulateHeadEyeCli, RefusesTooFewMotions) {
+  TempDir dir;
+  const CliResult r = RunCli(Simulate("--motions 1 --out " + dir / "x"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--motions must be at least 2"), std::string::npos) << r.err;
+  const CliResult big = RunCli(Simulate("--motions 201 --out " + dir / "x"));
+  EXPECT_EQ(big.exit_code, 2);
+  EXPECT_NE(big.err.find("at most 200"), std::string::npos) << big.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x"));
+}
+
+TEST(SimulateHeadEyeCli, RefusesToOverwriteWithoutForce) {
+  TempDir dir;
+  const std::string out = dir / "set";
+  ASSERT_EQ(RunCli(Simulate("--motions 2 --seed 1 --out " + out)).exit_code, 0);
+  const std::string before = Bytes(out + "/dataset.yaml");
+  CliResult r = RunCli(Simulate("--motions 2 --seed 2 --out " + out));
+  EXPECT_EQ(r.exit_code, 9);
+  EXPECT_NE(r.err.find("refusing to overwrite"), std::string::npos) << r.err;
+  EXPECT_EQ(Bytes(out + "/dataset.yaml"), before);
+  r = RunCli(Simulate("--motions 2 --seed 2 --out " + out + " --force"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(Bytes(out + "/dataset.yaml"), before);
+}
+
+TEST(SimulateHeadEyeCli, OutMustBeAFolder) {
+  TempDir dir;
+  std::ofstream(dir / "file") << "x";
+  const CliResult r = RunCli(Simulate("--motions 2 --out " + dir / "file"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("must name a folder"), std::string::npos) << r.err;
+}
+
+TEST(SimulateHeadEyeCli, ScenarioWithoutBoard) {
+  TempDir dir;
+  const CliResult r = RunCli(Simulate("--motions 2 --scenario valve --out " + dir / "x"));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("has no calibration board"), std::string::npos) << r.err;
+}
+
+TEST(SimulateHeadEyeCli, BoardOutOfView) {
+  TempDir dir;
+  // The headeye scenario with the board moved behind the robot.
+  std::string text = Bytes(std::string(VGRASP_SOURCE_DIR) + "/resources/scenarios/headeye.yaml");
+  const std::string from = "xyz: [1200, -187, 1395]";
+  const size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), "xyz: [-1200, -187, 1395]");
+  std::ofstream(dir / "behind.yaml") << text;
+  const CliResult r = RunCli(Simulate("--motions 2 --scenario " + dir / "behind.yaml" + " --out " + dir / "x"));
+  EXPECT_EQ(r.exit_code, 5);
+  EXPECT_NE(r.err.find("not found in the head_left image at pose 0"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace vgrasp
