@@ -14,6 +14,7 @@
 
 #include "run_task.h"
 #include "subcommand.h"
+#include "vgrasp/math/statistics.h"
 #include "vgrasp/io/yaml.h"
 #include "vgrasp/math/rotation.h"
 
@@ -136,20 +137,12 @@ Value Perturb(const Value& base, const TrialsOptions& o, uint64_t trial_seed, Va
   return s;
 }
 
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double idx = q * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(idx)), hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (idx - lo) * (v[hi] - v[lo]);
-}
-
 Value Distribution(const std::vector<double>& v) {
   Value d = Value::Map();
   d.Set("n", static_cast<int64_t>(v.size()));
   if (v.empty()) return d;
-  d.Set("median", Percentile(v, 0.5));
-  d.Set("p90", Percentile(v, 0.9));
+  d.Set("median", Quantile(v, 0.5));
+  d.Set("p90", Quantile(v, 0.9));
   d.Set("max", *std::max_element(v.begin(), v.end()));
   return d;
 }

@@ -37,21 +37,6 @@ struct Options {
   bool check_gradients = false;
 };
 
-// Left Jacobian of SO(3): Exp(ω + δ) ≈ Exp(J_l(ω) δ) Exp(ω).
-Eigen::Matrix3d LeftJacobian(const Eigen::Vector3d& w) {
-  const double th = w.norm();
-  const Eigen::Matrix3d W = Skew(w);
-  double b, c;
-  if (th < 1e-6) {
-    b = 0.5 - th * th / 24;
-    c = 1.0 / 6 - th * th / 120;
-  } else {
-    b = (1 - std::cos(th)) / (th * th);
-    c = (th - std::sin(th)) / (th * th * th);
-  }
-  return Eigen::Matrix3d::Identity() + b * W + c * W * W;
-}
-
 // One observed pattern point. Blocks: camera params (N), pose of the pattern in
 // the left camera [ω, t] (6), and for the right camera T_right_left [ω, t] (6).
 class ReprojectionCost final : public ceres::CostFunction {
@@ -92,7 +77,7 @@ class ReprojectionCost final : public ceres::CostFunction {
     }
     if (jacobians[1]) {
       Eigen::Matrix<double, 3, 6> dp;
-      dp.leftCols<3>() = -Skew(RX) * LeftJacobian(w1);
+      dp.leftCols<3>() = -Skew(RX) * LeftJacobianSo3(w1);
       dp.rightCols<3>().setIdentity();
       Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> J1(jacobians[1]);
       J1 = Jp * R2 * dp;
@@ -100,7 +85,7 @@ class ReprojectionCost final : public ceres::CostFunction {
     if (right_ && jacobians[2]) {
       const Eigen::Map<const Eigen::Vector3d> w2(params[2]);
       Eigen::Matrix<double, 3, 6> dp;
-      dp.leftCols<3>() = -Skew(R2 * pL) * LeftJacobian(w2);
+      dp.leftCols<3>() = -Skew(R2 * pL) * LeftJacobianSo3(w2);
       dp.rightCols<3>().setIdentity();
       Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> J2(jacobians[2]);
       J2 = Jp * dp;

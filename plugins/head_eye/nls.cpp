@@ -10,6 +10,7 @@
 
 #include "methods.h"
 #include "vgrasp/math/rotation.h"
+#include "vgrasp/math/statistics.h"
 
 namespace vgrasp::head_eye {
 namespace {
@@ -99,15 +100,6 @@ struct SampleResidual {
     return true;
   }
 };
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  double m = v[mid];
-  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + mid));
-  return m;
-}
 
 struct Residual6 {
   Eigen::Vector3d rot;  // rad

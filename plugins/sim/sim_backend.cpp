@@ -427,19 +427,38 @@ Observation SimBackend::Observe() {
     a.gripper_closed = grasped_[i] >= 0 || gripper_opening_[i] <= 0.5;
   }
   for (auto& [name, c] : cameras_) {
+    const bool active = !none_wanted_ && (active_cameras_.empty() || active_cameras_.count(name) > 0);
     const bool due = now + 1e-9 >= c.next_capture_s;
-    if (due) {
+    if (due && !active) {
+      // Keep the camera's schedule so it resumes on its own slots when reactivated.
+      while (c.next_capture_s <= now + 1e-9) c.next_capture_s += c.period_s;
+    } else if (due) {
       c.last.image = RenderCamera(name);
       c.last.stamp_s = now;
       ++c.frames;
       while (c.next_capture_s <= now + 1e-9) c.next_capture_s += c.period_s;
     }
-    c.last.fresh = due;
+    c.last.fresh = due && active;
     c.T_world_cam_prev = T_world_camera(name);
     c.has_prev = true;
     o.cameras[name] = c.last;
   }
   return o;
+}
+
+void SimBackend::SetActiveCameras(const std::vector<std::string>& cameras) {
+  // A hint: names this simulation has no camera for (a scenario may switch
+  // cameras off) are ignored; an empty list after that still means "none wanted".
+  active_cameras_.clear();
+  bool any = false;
+  for (const auto& name : cameras)
+    if (cameras_.count(name)) active_cameras_.insert(name), any = true;
+  none_wanted_ = !cameras.empty() && !any;
+}
+
+int SimBackend::frames_rendered(const std::string& camera) const {
+  auto it = cameras_.find(camera);
+  return it == cameras_.end() ? 0 : static_cast<int>(it->second.frames);
 }
 
 std::optional<GroundTruth> SimBackend::Truth() const {

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <map>
+#include <set>
 #include <memory>
 #include <random>
 #include <string>
@@ -35,6 +36,11 @@ class SimBackend final : public RobotBackend {
   void Advance(double dt_s) override;
   Clock& clock() override { return *clock_; }
   std::optional<GroundTruth> Truth() const override;
+  // Only these cameras render (the engine passes each stage's needs); empty = all.
+  // Rendering is most of the simulator's cost, so skipping unused cameras is
+  // what makes headless runs fast. Inactive cameras keep their last frame, not fresh.
+  void SetActiveCameras(const std::vector<std::string>& cameras) override;
+  int frames_rendered(const std::string& camera) const;
 
   // For the CLI and tests: a frame of one camera at the current state (no rate
   // bookkeeping). Throws Error(kUsage) for an unknown camera name.
@@ -87,6 +93,8 @@ class SimBackend final : public RobotBackend {
   int slips_ = 0;
 
   std::map<std::string, CameraState> cameras_;
+  std::set<std::string> active_cameras_;  // empty: all (unless none_wanted_)
+  bool none_wanted_ = false;
 };
 
 }  // namespace vgrasp::sim

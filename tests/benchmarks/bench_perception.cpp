@@ -21,6 +21,7 @@
 #include <random>
 
 #include "perception/perception_fixtures.h"
+#include "vgrasp/math/statistics.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/perception/feature_detector.h"
 #include "vgrasp/perception/pose_estimator.h"
@@ -64,15 +65,6 @@ Pair RenderPair(const Rig& rig, const Transform& T, double w, double h, double n
   sl.seed = seed;
   sr.seed = seed + 100000;
   return {RenderMarkScene(*rig.left, sl), RenderMarkScene(*rig.right, sr)};
-}
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double idx = q * (v.size() - 1);
-  const size_t i = static_cast<size_t>(idx);
-  const double f = idx - i;
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
 double CornerRms(const Quad& q, const std::array<Eigen::Vector2d, 4>& truth) {

@@ -210,6 +210,42 @@ TEST(SimBackend, CamerasCaptureAtTheirRates) {
   EXPECT_EQ(fresh["wrist_right"], 30);
 }
 
+TEST(SimBackend, OnlyActiveCamerasRender) {
+  LoadPluginsOrSkip();
+  Value doc = DefaultScenario();
+  Value sim_v = doc.At("sim");
+  Value render = sim_v.At("render");
+  render.Set("antialias_samples", 1);
+  sim_v.Set("render", render);
+  doc.Set("sim", sim_v);
+  SimBackend sim(ParseSimScenario(doc), 0);
+  auto run_half_second = [&] {
+    std::map<std::string, int> fresh;
+    for (int k = 0; k < 50; ++k) {
+      const Observation o = sim.Observe();
+      for (const auto& [name, f] : o.cameras) fresh[name] += f.fresh ? 1 : 0;
+      sim.Apply(Command::Zero(6));
+      sim.Advance(0.01);
+    }
+    return fresh;
+  };
+  sim.SetActiveCameras({"wrist_left", "no_such_camera"});  // unknown names are ignored
+  auto fresh = run_half_second();
+  EXPECT_EQ(fresh["wrist_left"], 15);
+  EXPECT_EQ(fresh["head_left"], 0);
+  EXPECT_EQ(fresh["wrist_right"], 0);
+  EXPECT_EQ(sim.frames_rendered("head_left"), 0);
+  // Reactivated cameras resume on their own 25 Hz slots.
+  sim.SetActiveCameras({});
+  fresh = run_half_second();
+  EXPECT_EQ(fresh["head_left"], 12);  // its 25 Hz slots in [0.5, 1) s: 0.52, 0.56, ..., 0.96
+  EXPECT_EQ(fresh["wrist_right"], 15);
+  // Only unknown names: nothing renders (a stage that needs no camera here).
+  sim.SetActiveCameras({"no_such_camera"});
+  fresh = run_half_second();
+  EXPECT_EQ(fresh["head_left"] + fresh["head_right"] + fresh["wrist_left"] + fresh["wrist_right"], 0);
+}
+
 TEST(SimBackend, SameSeedGivesBitIdenticalRuns) {
   LoadPluginsOrSkip();
   auto run = [](uint64_t seed) {

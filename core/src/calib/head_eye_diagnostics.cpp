@@ -10,18 +10,10 @@
 
 #include "vgrasp/error.h"
 #include "vgrasp/math/rotation.h"
+#include "vgrasp/math/statistics.h"
 
 namespace vgrasp {
 namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  double m = v[mid];
-  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + mid));
-  return m;
-}
 
 double Condition(const Eigen::MatrixXd& A) {
   if (A.rows() < A.cols()) return std::numeric_limits<double>::infinity();

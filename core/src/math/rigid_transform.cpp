@@ -25,21 +25,6 @@ PoseDifference ComparePoses(const Transform& T_a, const Transform& T_b) {
   return {AxisAngleFromRotation(D.linear()).norm(), D.translation().norm()};
 }
 
-// Left Jacobian V of SO(3): t = V(ω)·v in exp([v; ω]).
-static Eigen::Matrix3d LeftJacobianSo3(const Eigen::Vector3d& w) {
-  const double th = w.norm();
-  const Eigen::Matrix3d W = Skew(w);
-  double b, c;
-  if (th < 1e-6) {
-    b = 0.5 - th * th / 24.0;
-    c = 1.0 / 6.0 - th * th / 120.0;
-  } else {
-    b = (1 - std::cos(th)) / (th * th);
-    c = (th - std::sin(th)) / (th * th * th);
-  }
-  return Eigen::Matrix3d::Identity() + b * W + c * W * W;
-}
-
 Transform ExpSe3(const Twist& xi) {
   const Eigen::Vector3d v = xi.head<3>(), w = xi.tail<3>();
   return MakeTransform(RotationFromAxisAngle(w), LeftJacobianSo3(w) * v);

@@ -13,6 +13,20 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   return S;
 }
 
+Eigen::Matrix3d LeftJacobianSo3(const Eigen::Vector3d& w) {
+  const double th = w.norm();
+  const Eigen::Matrix3d W = Skew(w);
+  double b, c;
+  if (th < 1e-6) {
+    b = 0.5 - th * th / 24.0;
+    c = 1.0 / 6.0 - th * th / 120.0;
+  } else {
+    b = (1 - std::cos(th)) / (th * th);
+    c = (th - std::sin(th)) / (th * th * th);
+  }
+  return Eigen::Matrix3d::Identity() + b * W + c * W * W;
+}
+
 Eigen::Matrix3d RotationFromAxisAngle(const Eigen::Vector3d& omega) {
   const double theta = omega.norm();
   const Eigen::Matrix3d W = Skew(omega);

@@ -35,6 +35,10 @@ Eigen::Matrix3d Orthonormalize(const Eigen::Matrix3d& M);
 // max |RᵀR − I| entry and |det R − 1|, whichever is larger.
 double OrthonormalityError(const Eigen::Matrix3d& R);
 
+// Left Jacobian of SO(3): Exp(ω + δ) ≈ Exp(J_l(ω) δ) Exp(ω); also the V of
+// exp([v; ω]) = (Exp(ω), J_l(ω) v). Series near θ = 0.
+Eigen::Matrix3d LeftJacobianSo3(const Eigen::Vector3d& omega);
+
 // Skew-symmetric matrix [v]× such that [v]× w = v × w.
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v);
 
