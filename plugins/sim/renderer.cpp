@@ -33,6 +33,10 @@ struct Prep {
   float ex_o, ey_o, ez_o;  // axis · origin
   float hx, hy, r, len;
   float bounds[4];         // normalised xmin, xmax, ymin, ymax
+  // Footprint's convex hull as half-planes n·q <= d (n_edges = 0: bounds only).
+  static constexpr int kMaxEdges = 24;
+  int n_edges = 0;
+  float edges[3 * kMaxEdges];
 };
 
 inline float Dot3(const float* a, float x, float y) { return a[0] * x + a[1] * y + a[2]; }
@@ -103,49 +107,91 @@ inline float Hit(const Prep& p, float x, float y) {
   return kInf;
 }
 
-void SetBoundsFull(Prep& p) {
-  p.bounds[0] = p.bounds[2] = -kInf;
-  p.bounds[1] = p.bounds[3] = kInf;
+// Conservative screen footprint of a primitive: the faces of a convex solid that
+// contains it, each clipped at z = near and projected to z = 1. The union of the
+// projected points spans the footprint's convex hull (the central projection of
+// a convex set in front of the camera is convex).
+void ClipProject(const Eigen::Vector3d* poly, int n, std::vector<Eigen::Vector2d>& out) {
+  const double near = kNear;
+  auto put = [&](const Eigen::Vector3d& a) { out.emplace_back(a.x() / a.z(), a.y() / a.z()); };
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d& a = poly[i];
+    const Eigen::Vector3d& b = poly[(i + 1) % n];
+    if (a.z() >= near) put(a);
+    if ((a.z() >= near) != (b.z() >= near)) {
+      const double s = (near - a.z()) / (b.z() - a.z());
+      Eigen::Vector3d c = a + s * (b - a);
+      c.z() = near;
+      put(c);
+    }
+  }
 }
 
-// Bounds of points (camera frame) projected to z = 1; polygon clipped at z = near.
-bool ProjectBounds(const std::vector<Eigen::Vector3d>& poly, bool is_polygon, Prep& p) {
-  std::vector<Eigen::Vector3d> pts;
-  const double near = kNear;
-  if (is_polygon) {
-    for (size_t i = 0; i < poly.size(); ++i) {
-      const Eigen::Vector3d& a = poly[i];
-      const Eigen::Vector3d& b = poly[(i + 1) % poly.size()];
-      if (a.z() >= near) pts.push_back(a);
-      if ((a.z() >= near) != (b.z() >= near)) {
-        const double s = (near - a.z()) / (b.z() - a.z());
-        pts.push_back(a + s * (b - a));
-      }
-    }
-    if (pts.empty()) return false;
-  } else {
-    for (const auto& a : poly) {
-      if (a.z() < near) {
-        SetBoundsFull(p);
-        return true;
-      }
-    }
-    pts = poly;
-  }
+double Cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// Footprint -> bounds (with a float rounding margin) and, when it has few enough
+// vertices, the counter-clockwise convex hull for the per-tile separating-axis test.
+bool SetFootprint(std::vector<Eigen::Vector2d>& pts, Prep& p) {
+  if (pts.empty()) return false;
   float b[4] = {kInf, -kInf, kInf, -kInf};
   for (const auto& a : pts) {
-    const float x = static_cast<float>(a.x() / a.z()), y = static_cast<float>(a.y() / a.z());
+    const float x = static_cast<float>(a.x()), y = static_cast<float>(a.y());
     b[0] = std::min(b[0], x);
     b[1] = std::max(b[1], x);
     b[2] = std::min(b[2], y);
     b[3] = std::max(b[3], y);
   }
-  // Float rounding margin.
   const float m = 1e-5f;
   p.bounds[0] = b[0] - m - 1e-6f * std::fabs(b[0]);
   p.bounds[1] = b[1] + m + 1e-6f * std::fabs(b[1]);
   p.bounds[2] = b[2] - m - 1e-6f * std::fabs(b[2]);
   p.bounds[3] = b[3] + m + 1e-6f * std::fabs(b[3]);
+  // Andrew's monotone chain.
+  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& c) {
+    return a.x() < c.x() || (a.x() == c.x() && a.y() < c.y());
+  });
+  std::vector<Eigen::Vector2d> h(2 * pts.size());
+  int k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && Cross2(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (int i = static_cast<int>(pts.size()) - 2, lo = k + 1; i >= 0; --i) {
+    while (k >= lo && Cross2(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  const int nh = k - 1;  // last point repeats the first
+  p.n_edges = 0;
+  if (nh < 2 || nh > Prep::kMaxEdges) return true;  // bounds only
+  for (int i = 0; i < nh; ++i) {
+    const Eigen::Vector2d& a = h[i];
+    const Eigen::Vector2d& c = h[(i + 1) % nh];
+    // Outward normal of a counter-clockwise edge; the footprint satisfies n·q <= d.
+    Eigen::Vector2d nrm(c.y() - a.y(), a.x() - c.x());
+    const double len = nrm.norm();
+    if (!(len > 0)) continue;
+    nrm /= len;
+    float* e = &p.edges[3 * p.n_edges++];
+    e[0] = static_cast<float>(nrm.x());
+    e[1] = static_cast<float>(nrm.y());
+    // Margin (normalised units, ~0.1 px): float rounding of the ray tests.
+    e[2] = static_cast<float>(nrm.dot(a) + 2e-4 + 1e-5 * a.norm());
+  }
+  return true;
+}
+
+// Can any ray of the tile (normalised box tb) meet the footprint? Conservative.
+inline bool Overlaps(const Prep& p, const float* tb) {
+  const float* b = p.bounds;
+  if (b[1] < tb[0] || b[0] > tb[1] || b[3] < tb[2] || b[2] > tb[3]) return false;
+  for (int i = 0; i < p.n_edges; ++i) {
+    const float* e = &p.edges[3 * i];
+    // The box corner that minimises n·q.
+    const float qx = e[0] > 0 ? tb[0] : tb[1], qy = e[1] > 0 ? tb[2] : tb[3];
+    if (e[0] * qx + e[1] * qy > e[2]) return false;
+  }
   return true;
 }
 
@@ -154,6 +200,13 @@ std::vector<Prep> PrepareScene(const Scene& scene, const Transform& T_world_cam)
   std::vector<Prep> out;
   out.reserve(scene.primitives().size());
   const auto& prims = scene.primitives();
+  std::vector<Eigen::Vector2d> foot;
+  // Regular octagon circumscribing the unit circle (edges tangent to it).
+  Eigen::Vector2d oct[8];
+  for (int k = 0; k < 8; ++k) {
+    const double a = (k + 0.5) * M_PI / 4, r = 1.0 / std::cos(M_PI / 8) * (1 + 1e-9);
+    oct[k] = Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
+  }
   for (size_t i = 0; i < prims.size(); ++i) {
     const Primitive& s = prims[i];
     if (!s.visible) continue;
@@ -180,53 +233,51 @@ std::vector<Prep> PrepareScene(const Scene& scene, const Transform& T_world_cam)
     p.hy = static_cast<float>(s.half_y);
     p.r = static_cast<float>(s.radius);
     p.len = static_cast<float>(s.length);
-    std::vector<Eigen::Vector3d> pts;
-    bool polygon = false;
+    foot.clear();
+    auto P = [&](double x, double y, double z) { return Eigen::Vector3d(T_cam_shape * Eigen::Vector3d(x, y, z)); };
     switch (s.kind) {
-      case ShapeKind::kRect:
-        polygon = true;
-        for (const auto& c : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 1),
-                              Eigen::Vector2d(-1, 1)})
-          pts.push_back(T_cam_shape * Eigen::Vector3d(c.x() * s.half_x, c.y() * s.half_y, 0));
+      case ShapeKind::kRect: {
+        const Eigen::Vector3d q[4] = {P(-s.half_x, -s.half_y, 0), P(s.half_x, -s.half_y, 0),
+                                      P(s.half_x, s.half_y, 0), P(-s.half_x, s.half_y, 0)};
+        ClipProject(q, 4, foot);
         break;
-      case ShapeKind::kDisc:
-        polygon = true;  // the disc's circumscribed square
-        for (const auto& c : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 1),
-                              Eigen::Vector2d(-1, 1)})
-          pts.push_back(T_cam_shape * Eigen::Vector3d(c.x() * s.radius, c.y() * s.radius, 0));
+      }
+      case ShapeKind::kDisc: {
+        Eigen::Vector3d q[8];
+        for (int k = 0; k < 8; ++k) q[k] = P(s.radius * oct[k].x(), s.radius * oct[k].y(), 0);
+        ClipProject(q, 8, foot);
         break;
-      case ShapeKind::kCylinder:
-      case ShapeKind::kSphere: {
-        // The bounding box's six faces, each clipped at the near plane: the
-        // union of their projections bounds the solid even when it straddles
-        // the camera plane.
-        const double z0 = s.kind == ShapeKind::kSphere ? -s.radius : 0;
-        const double z1 = s.kind == ShapeKind::kSphere ? s.radius : s.length;
-        const double rr = s.radius;
-        auto P = [&](double x, double y, double z) { return T_cam_shape * Eigen::Vector3d(x, y, z); };
-        const std::vector<std::vector<Eigen::Vector3d>> faces = {
-            {P(-rr, -rr, z0), P(rr, -rr, z0), P(rr, rr, z0), P(-rr, rr, z0)},
-            {P(-rr, -rr, z1), P(rr, -rr, z1), P(rr, rr, z1), P(-rr, rr, z1)},
-            {P(-rr, -rr, z0), P(rr, -rr, z0), P(rr, -rr, z1), P(-rr, -rr, z1)},
-            {P(-rr, rr, z0), P(rr, rr, z0), P(rr, rr, z1), P(-rr, rr, z1)},
-            {P(-rr, -rr, z0), P(-rr, rr, z0), P(-rr, rr, z1), P(-rr, -rr, z1)},
-            {P(rr, -rr, z0), P(rr, rr, z0), P(rr, rr, z1), P(rr, -rr, z1)}};
-        float b[4] = {kInf, -kInf, kInf, -kInf};
-        bool any = false;
-        for (const auto& f : faces) {
-          Prep tmp;
-          if (!ProjectBounds(f, true, tmp)) continue;
-          any = true;
-          b[0] = std::min(b[0], tmp.bounds[0]), b[1] = std::max(b[1], tmp.bounds[1]);
-          b[2] = std::min(b[2], tmp.bounds[2]), b[3] = std::max(b[3], tmp.bounds[3]);
+      }
+      case ShapeKind::kCylinder: {
+        // Octagonal prism around the cylinder: two caps and eight sides.
+        Eigen::Vector3d lo[8], hi[8];
+        for (int k = 0; k < 8; ++k) {
+          lo[k] = P(s.radius * oct[k].x(), s.radius * oct[k].y(), 0);
+          hi[k] = P(s.radius * oct[k].x(), s.radius * oct[k].y(), s.length);
         }
-        if (!any) continue;
-        std::copy(b, b + 4, p.bounds);
-        out.push_back(p);
-        continue;
+        ClipProject(lo, 8, foot);
+        ClipProject(hi, 8, foot);
+        for (int k = 0; k < 8; ++k) {
+          const Eigen::Vector3d q[4] = {lo[k], lo[(k + 1) % 8], hi[(k + 1) % 8], hi[k]};
+          ClipProject(q, 4, foot);
+        }
+        break;
+      }
+      case ShapeKind::kSphere: {
+        // The bounding cube's six faces.
+        const double rr = s.radius;
+        const Eigen::Vector3d faces[6][4] = {
+            {P(-rr, -rr, -rr), P(rr, -rr, -rr), P(rr, rr, -rr), P(-rr, rr, -rr)},
+            {P(-rr, -rr, rr), P(rr, -rr, rr), P(rr, rr, rr), P(-rr, rr, rr)},
+            {P(-rr, -rr, -rr), P(rr, -rr, -rr), P(rr, -rr, rr), P(-rr, -rr, rr)},
+            {P(-rr, rr, -rr), P(rr, rr, -rr), P(rr, rr, rr), P(-rr, rr, rr)},
+            {P(-rr, -rr, -rr), P(-rr, rr, -rr), P(-rr, rr, rr), P(-rr, -rr, rr)},
+            {P(rr, -rr, -rr), P(rr, rr, -rr), P(rr, rr, rr), P(rr, -rr, rr)}};
+        for (const auto& f : faces) ClipProject(f, 4, foot);
+        break;
       }
     }
-    if (!ProjectBounds(pts, polygon, p)) continue;
+    if (!SetFootprint(foot, p)) continue;
     out.push_back(p);
   }
   return out;
@@ -428,11 +479,8 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
       const int tile = ty * table.tiles_x + tx;
       const float* tb = &table.tile_bounds[tile * 4];
       std::vector<int>& cand = tile_cands[tile];
-      for (size_t i = 0; i < preps.size(); ++i) {
-        const float* b = preps[i].bounds;
-        if (b[1] < tb[0] || b[0] > tb[1] || b[3] < tb[2] || b[2] > tb[3]) continue;
-        cand.push_back(static_cast<int>(i));
-      }
+      for (size_t i = 0; i < preps.size(); ++i)
+        if (Overlaps(preps[i], tb)) cand.push_back(static_cast<int>(i));
       const int u0 = tx * RayTable::kTile, v0 = ty * RayTable::kTile;
       const int u1 = std::min(W, u0 + RayTable::kTile), v1 = std::min(H, v0 + RayTable::kTile);
       const int tw = u1 - u0;

@@ -14,6 +14,7 @@
 
 #include "vgrasp/calib/head_eye_calibrator.h"
 #include "vgrasp/engine/recorder.h"
+#include "vgrasp/math/rotation.h"
 #include "vgrasp/plugin/registry.h"
 #include "vgrasp_ui/calibration_panel.h"
 #include "vgrasp_ui/camera_view.h"
@@ -98,6 +99,9 @@ class ConsoleTest : public QObject {
     QVERIFY(CountDistinctColours(window.scene()->grab().toImage()) > 50);
     QVERIFY(window.scene()->HasFrame("hand_left"));
     window.grab().save(ShotDir() + "/console_done.png");
+    // Responsiveness is a benchmark figure (docs/benchmarks.md), not an assertion.
+    qInfo("UI frames handled: %d, longest %.1f ms, over 50 ms: %d", window.polls(), window.max_poll_ms(),
+          window.slow_polls());
   }
 
   void abortDuringApproachStopsTheRobot() {
@@ -137,6 +141,30 @@ class ConsoleTest : public QObject {
     QVERIFY2(ok >= 1, "no method calibrated the MoveIt set");
     QVERIFY(!window.calibration()->RunOnDataset("/nonexistent/dataset.yaml"));
     QVERIFY(window.calibration()->status().contains("/nonexistent/dataset.yaml"));
+  }
+
+  void calibrationPanelRunsOnSimulatedHeadMotions() {
+    vgrasp::Registry::Default().AddDefaultSearchPaths();
+    vgrasp::Registry::Default().Load();
+    MainWindow window;
+    QVERIFY2(window.calibration()->RunOnSimulatedMotions(6, 3), qPrintable(window.calibration()->status()));
+    QVERIFY(window.calibration()->status().contains("true T_head_cam"));
+    // The default method recovers the true head-eye transform from the simulated
+    // images (the CLI test tests/sim_head_eye bounds it at 0.2° / 3 mm for 8 motions;
+    // 6 motions get a little more room).
+    const auto& results = window.calibration()->results();
+    QCOMPARE(window.calibration()->truth_errors().size(), results.size());
+    bool refined_seen = false;
+    for (size_t i = 0; i < results.size(); ++i) {
+      if (results[i].method != "refined") continue;
+      refined_seen = true;
+      QCOMPARE(int(results[i].residuals.size()), 7);
+      const auto d = window.calibration()->truth_errors()[i];
+      QVERIFY2(d.rotation_rad < vgrasp::RadFromDeg(0.3) && d.translation_mm < 4.0,
+               qPrintable(QString("refined vs truth: %1 deg, %2 mm")
+                              .arg(vgrasp::DegFromRad(d.rotation_rad)).arg(d.translation_mm)));
+    }
+    QVERIFY(refined_seen);
   }
 
   void opensARecordingAndScrubs() {

@@ -18,6 +18,7 @@
 #include <QTimer>
 #include <QVBoxLayout>
 
+#include <chrono>
 #include <filesystem>
 
 #include "vgrasp/engine/recorder.h"
@@ -306,8 +307,13 @@ void MainWindow::UpdateButtons() {
 
 void MainWindow::Poll() {
   if (!session_) return;
+  const auto t0 = std::chrono::steady_clock::now();
   for (const SessionEvent& e : session_->TakeEvents()) ApplyEvent(e);
   if (auto snap = session_->TakeSnapshot()) ApplySnapshot(*snap);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  max_poll_ms_ = std::max(max_poll_ms_, ms);
+  if (ms > 50) ++slow_polls_;
+  ++polls_;
 }
 
 void MainWindow::ApplyEvent(const SessionEvent& e) {

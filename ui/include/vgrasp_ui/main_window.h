@@ -60,6 +60,11 @@ class MainWindow : public QMainWindow {
   bool done() const { return done_; }
   QString outcome() const { return outcome_; }
   void Log(const QString& line, double sim_time_s = -1);
+  // Longest time one Poll() (events + snapshot → widgets) took, and how many ran:
+  // the UI's responsiveness budget is 50 ms per frame (docs/benchmarks.md).
+  double max_poll_ms() const { return max_poll_ms_; }
+  int polls() const { return polls_; }
+  int slow_polls() const { return slow_polls_; }  // polls over 50 ms
 
  signals:
   void Finished(const QString& outcome);
@@ -108,6 +113,9 @@ class MainWindow : public QMainWindow {
   std::string replay_dir_;
   bool replaying_ = false;
   bool refocus_ = true;
+  double max_poll_ms_ = 0;
+  int polls_ = 0;
+  int slow_polls_ = 0;
   Value last_features_ = Value::Map();  // per camera, until the stage changes  // frame robot + valve at the next snapshot
 };
 
