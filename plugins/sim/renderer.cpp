@@ -465,6 +465,13 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
   const uint8_t* noise_tex = NoiseTexture().data();
   // Planar primitives have one normal: their Lambert factor is per primitive.
   std::vector<float> flat_shade(preps.size(), 0.f);
+  // Per primitive: shaded colours (BGR) of the planar fast path.
+  struct PlaneShade {
+    bool planar = false;
+    float c1[3] = {0, 0, 0}, c2[3] = {0, 0, 0};
+    float off_u = 0, off_v = 0;
+  };
+  std::vector<PlaneShade> plane_shade(preps.size());
   for (size_t i = 0; i < preps.size(); ++i) {
     const Prep& p = preps[i];
     if (p.kind != ShapeKind::kRect && p.kind != ShapeKind::kDisc) continue;
@@ -472,6 +479,16 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
     const float sgn = p.ez_o > 0 ? -1.f : 1.f;
     const float nl = sgn * (p.ez[0] * light_cam[0] + p.ez[1] * light_cam[1] + p.ez[2] * light_cam[2]);
     flat_shade[i] = static_cast<float>(scene.light.ambient) + static_cast<float>(scene.light.diffuse) * std::max(0.f, nl);
+    const Material& m = *p.material;
+    const float fs = flat_shade[i];
+    PlaneShade& ps = plane_shade[i];
+    ps.planar = true;
+    for (int k = 0; k < 3; ++k) {
+      ps.c1[k] = m.albedo[2 - k] * fs + m.emission;
+      ps.c2[k] = m.albedo2[2 - k] * fs + m.emission;
+    }
+    ps.off_u = p.kind == ShapeKind::kRect ? p.hx : 0.f;
+    ps.off_v = p.kind == ShapeKind::kRect ? p.hy : 0.f;
   }
 
   for (int ty = 0; ty < table.tiles_y; ++ty) {
@@ -560,64 +577,86 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
         }
       }
       const auto t_a = stats ? now() : decltype(now())();
-      // Shading, one primitive at a time: planar primitives take a fast path
-      // (constant Lambert factor; texture only where the material has one).
+      // Shading in runs of pixels of one primitive along each tile row: planar
+      // primitives take a fast path (constant Lambert factor; texture only where
+      // the material has one), everything else the general Shade().
       for (int v = v0; v < v1; ++v) {
-        for (int u = u0; u < u1; ++u) {
-          const int k = (v - v0) * RayTable::kTile + (u - u0);
-          if (who[k] >= 0) continue;
-          const size_t pix = static_cast<size_t>(v) * W + u;
-          rgb[pix * 3 + 0] = scene.background[2];
-          rgb[pix * 3 + 1] = scene.background[1];
-          rgb[pix * 3 + 2] = scene.background[0];
-          region[pix] = kNoRegion;
-        }
-      }
-      for (int c : cand) {
-        const Prep& p = preps[c];
-        const Material& m = *p.material;
-        const bool planar = p.kind == ShapeKind::kRect || p.kind == ShapeKind::kDisc;
-        const float fs = flat_shade[c];
-        const float c1[3] = {m.albedo[2] * fs + m.emission, m.albedo[1] * fs + m.emission, m.albedo[0] * fs + m.emission};
-        const float c2[3] = {m.albedo2[2] * fs + m.emission, m.albedo2[1] * fs + m.emission, m.albedo2[0] * fs + m.emission};
-        const float off_u = p.kind == ShapeKind::kRect ? p.hx : 0.f, off_v = p.kind == ShapeKind::kRect ? p.hy : 0.f;
-        for (int v = v0; v < v1; ++v) {
-          for (int u = u0; u < u1; ++u) {
-            const int k = (v - v0) * RayTable::kTile + (u - u0);
-            if (who[k] != c) continue;
-            const size_t pix = static_cast<size_t>(v) * W + u;
-            float* out = &rgb[pix * 3];
-            if (!planar) {
-              const ShadeResult sr = Shade(p, table.cx[pix], table.cy[pix], depth[k], light_cam, scene.light,
+        const int* wrow = &who[(v - v0) * RayTable::kTile];
+        const float* drow = &depth[(v - v0) * RayTable::kTile];
+        const size_t row = static_cast<size_t>(v) * W;
+        int a = 0;
+        while (a < tw) {
+          const int c = wrow[a];
+          int e = a + 1;
+          while (e < tw && wrow[e] == c) ++e;
+          const size_t p0 = row + u0;
+          if (c < 0) {
+            for (int i = a; i < e; ++i) {
+              float* out = &rgb[(p0 + i) * 3];
+              out[0] = scene.background[2], out[1] = scene.background[1], out[2] = scene.background[0];
+              region[p0 + i] = kNoRegion;
+            }
+            a = e;
+            continue;
+          }
+          const Prep& p = preps[c];
+          const Material& m = *p.material;
+          const PlaneShade& ps = plane_shade[c];
+          if (!ps.planar) {
+            for (int i = a; i < e; ++i) {
+              const size_t pix = p0 + i;
+              const ShadeResult sr = Shade(p, table.cx[pix], table.cy[pix], drow[i], light_cam, scene.light,
                                            scene.background);
+              float* out = &rgb[pix * 3];
               out[0] = sr.rgb[2], out[1] = sr.rgb[1], out[2] = sr.rgb[0];
               region[pix] = sr.region;
-              continue;
             }
-            if (m.texture == TextureKind::kSolid) {
-              out[0] = c1[0], out[1] = c1[1], out[2] = c1[2];
-              region[pix] = p.index * 2;
-              continue;
+          } else if (m.texture == TextureKind::kSolid) {
+            const int reg = p.index * 2;
+            for (int i = a; i < e; ++i) {
+              float* out = &rgb[(p0 + i) * 3];
+              out[0] = ps.c1[0], out[1] = ps.c1[1], out[2] = ps.c1[2];
+              region[p0 + i] = reg;
             }
-            const float x = table.cx[pix], y = table.cy[pix], t = depth[k];
-            const float su = t * Dot3(p.ex, x, y) - p.ex_o + off_u;
-            const float sv = t * Dot3(p.ey, x, y) - p.ey_o + off_v;
+          } else {
+            const float ex0 = p.ex[0], ex1 = p.ex[1], ex2 = p.ex[2];
+            const float ey0 = p.ey[0], ey1 = p.ey[1], ey2 = p.ey[2];
+            const float ex_o = p.ex_o, ey_o = p.ey_o, off_u = ps.off_u, off_v = ps.off_v;
+            const float cell = m.cell_mm;
+            const float* __restrict rx = &table.cx[p0];
+            const float* __restrict ry = &table.cy[p0];
             if (m.texture == TextureKind::kChecker) {
-              const int i = FastFloor(su / m.cell_mm);
-              const int j = FastFloor(sv / m.cell_mm);
-              const bool odd = (i + j) & 1;
-              const float* cc = odd ? c2 : c1;
-              out[0] = cc[0], out[1] = cc[1], out[2] = cc[2];
-              region[pix] = p.index * 2 + (odd ? 1 : 0);
+              for (int i = a; i < e; ++i) {
+                const float x = rx[i], y = ry[i], t = drow[i];
+                const float su = t * (ex0 * x + ex1 * y + ex2) - ex_o + off_u;
+                const float sv = t * (ey0 * x + ey1 * y + ey2) - ey_o + off_v;
+                const int ci = FastFloor(su / cell);
+                const int cj = FastFloor(sv / cell);
+                const bool odd = (ci + cj) & 1;
+                const float* cc = odd ? ps.c2 : ps.c1;
+                float* out = &rgb[(p0 + i) * 3];
+                out[0] = cc[0], out[1] = cc[1], out[2] = cc[2];
+                region[p0 + i] = p.index * 2 + (odd ? 1 : 0);
+              }
             } else {
-              const float n = NoiseAt(noise_tex, su, sv, m.cell_mm);
-              const float mod = 1.f + m.noise_amplitude * n;
-              out[0] = (c1[0] - m.emission) * mod + m.emission;
-              out[1] = (c1[1] - m.emission) * mod + m.emission;
-              out[2] = (c1[2] - m.emission) * mod + m.emission;
-              region[pix] = p.index * 2;
+              const float em = m.emission, amp = m.noise_amplitude;
+              const float b0 = ps.c1[0] - em, b1 = ps.c1[1] - em, b2 = ps.c1[2] - em;
+              const int reg = p.index * 2;
+              for (int i = a; i < e; ++i) {
+                const float x = rx[i], y = ry[i], t = drow[i];
+                const float su = t * (ex0 * x + ex1 * y + ex2) - ex_o + off_u;
+                const float sv = t * (ey0 * x + ey1 * y + ey2) - ey_o + off_v;
+                const float n = NoiseAt(noise_tex, su, sv, cell);
+                const float mod = 1.f + amp * n;
+                float* out = &rgb[(p0 + i) * 3];
+                out[0] = b0 * mod + em;
+                out[1] = b1 * mod + em;
+                out[2] = b2 * mod + em;
+                region[p0 + i] = reg;
+              }
             }
           }
+          a = e;
         }
       }
       {

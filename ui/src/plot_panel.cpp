@@ -23,6 +23,7 @@ struct Chart {
   QValueAxis* y = nullptr;
   std::map<std::string, QLineSeries*> series;
   double t_max = 1, y_min = 0, y_max = 1;
+  double shown_t = 0, shown_lo = 0, shown_hi = 0;  // axis ranges on screen
 
   void Add(const std::string& name, double t, double v) {
     if (!std::isfinite(v)) return;
@@ -43,9 +44,18 @@ struct Chart {
     t_max = std::max(t_max, t);
     y_min = std::min(y_min, v);
     y_max = std::max(y_max, v);
-    x->setRange(0, t_max);
-    const double pad = 0.05 * (y_max - y_min + 1e-9);
-    y->setRange(y_min - pad, y_max + pad);
+    // Re-range only when the data leave the shown range, and then with headroom:
+    // a chart re-layout per point is what makes a UI frame slow.
+    if (t_max > shown_t) {
+      shown_t = 1.25 * t_max;
+      x->setRange(0, shown_t);
+    }
+    if (y_min < shown_lo || y_max > shown_hi) {
+      const double pad = 0.1 * (y_max - y_min + 1e-9);
+      shown_lo = y_min - pad;
+      shown_hi = y_max + pad;
+      y->setRange(shown_lo, shown_hi);
+    }
   }
 };
 }  // namespace
@@ -91,6 +101,7 @@ void PlotPanel::Clear() {
     c->t_max = 1;
     c->y_min = 0;
     c->y_max = 1;
+    c->shown_t = c->shown_lo = c->shown_hi = 0;
   }
 }
 
