@@ -98,6 +98,9 @@ class ConsoleTest : public QObject {
     window.scene()->Render();
     QVERIFY(CountDistinctColours(window.scene()->grab().toImage()) > 50);
     QVERIFY(window.scene()->HasFrame("hand_left"));
+    // The believed valve (from coarse alignment's estimate) beside the simulator's true one.
+    QVERIFY(window.scene()->HasFrame("valve"));
+    QVERIFY(window.scene()->HasFrame("true valve"));
     window.grab().save(ShotDir() + "/console_done.png");
     // Responsiveness is a benchmark figure (docs/benchmarks.md), not an assertion.
     qInfo("UI frames handled: %d, longest %.1f ms, over 50 ms: %d", window.polls(), window.max_poll_ms(),

@@ -11,6 +11,9 @@
 // backend (created through the registry as `simulate head-eye` does); the robot
 // stands still, the head_left/head_right frames are saved as PNG pairs. One board
 // per capture keeps cv::findChessboardCorners unambiguous (no masking needed).
+// The lamp is made mostly ambient (see the test) so that boards tilted away from
+// it stay detectable. Seed: 1, or VGRASP_SIM_STEREO_SEED (image noise and a small
+// per-seed pose jitter), used to measure the spread quoted with the tolerances.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -180,30 +183,39 @@ Observation WaitForFrames(RobotBackend& backend, int arm_dof) {
 double RelErr(double x, double truth) { return std::abs(x - truth) / std::abs(truth); }
 
 // ---- Tolerances -------------------------------------------------------------
-// Measured with seed 1 (and seeds 2–5, docs/benchmarks.md): corner noise, i.e.
-// detected sub-pixel corners vs the TRUE projections, is σ ≈ 0.1 px per
-// coordinate (renderer: 4x antialiasing, σ = 1.5 grey levels), with no bias
-// above ~0.05 px. With N = 14 views × 54 corners × 2 images ≈ 1500 points and
-// 6+6 intrinsics + 6 extrinsics + 14×6 board poses, the standard errors scale as
-// σ/√(points) times the lever of each parameter:
-// - focal kx, ky: σ_f/f ≈ σ_px/(f·tan θ·√N·…) — the tilts of 30–45° make the
-//   focal observable through foreshortening; 1–2 × 10⁻⁴ expected, 0.3 % bound.
-// - principal point: decoupled from the board translations only by the tilts and
-//   the spread over the image; ≈ 0.5 px expected, 3 px bound.
-// - ku, kv (r² correction, ~4e-7): the corrections reach ~20–30 px at the image
-//   corners, measured to ~0.1 px → 1–2 % expected, 5 % bound.
-// - T_right_left: baseline ≈ 156 mm; triangulated depth of the boards σ_Z ≈ Z²σ/(fB)
-//   per corner, averaged over ~750 pairs: ≈ 0.2 mm expected, 1 mm bound; rotation
-//   ≈ σ/(f·√points) ≈ 0.01°, 0.2° bound.
-// The numbers measured are printed and recorded in docs/benchmarks.md; the bounds
-// are ≈ 3× the worst of the measured errors (never fitted to pass a wrong result).
-constexpr double kMaxFocalRel = 0.003;
+// Corner noise, measured here (detected sub-pixel corners vs the TRUE
+// projections of the TRUE board pose): σ = 0.060–0.061 px per coordinate, max
+// 0.31 px, over the 14 × 54 × 2 = 1512 corners (20 seeds). It is mostly the
+// renderer's deterministic, per-corner antialiasing error (4 samples/pixel),
+// not its σ = 1.5 grey-level noise: with the poses fixed, changing only the
+// image-noise seed moved σ by < 0.001 px and u0, v0 by ≤ 0.2 px (10 seeds). So each seed also jitters every pose (±4 mm, ±1.5°), which re-samples
+// the sub-pixel phase of each corner — the spread over seeds is then the
+// spread of the estimate for this pose table at this corner noise.
+// Over seeds 1–20 (VGRASP_SIM_STEREO_SEED=s; docs/benchmarks.md), errors vs the
+// TRUE rig, rms (max) over seeds:
+//   kx, ky (both cameras)   0.026–0.031 % (0.063 %)
+//   u0, v0                  0.54–0.67 px  (1.74 px)
+//   ku, kv                  0.26–0.43 %   (1.15 %)
+//   T_right_left            0.13 mm, 0.050° (0.25 mm, 0.10°); |t| 0.07 mm (0.19 mm)
+// Seed 1, used here, is the worst of the 20 in right ku, kv (0.62 %, 1.03 %).
+// Order-of-magnitude check: 1512 corners at σ = 0.06 px fix a ~1100 px focal to
+// σ/f/√1512 ≈ 1.4e-6 if the depth were known; the focal–depth coupling, broken
+// only by the 30–45° tilts, inflates this ~20× to the 3e-4 measured; the
+// principal point (≈ 0.6 px) couples to the board rotations likewise.
+// Bounds: ≈ 3× the worst of 20 seeds (≥ 4σ): kx, ky 0.2 %; u0, v0 3 px (1.7×
+// the worst, 4.5σ); ku, kv 3 %; T_right_left 0.75 mm, 0.2° (2× the worst, 4σ),
+// baseline length 0.5 mm. Every bound is at or below the brief's suggestion
+// (0.3 %, 3 px, 5 %, 1 mm / 0.2°). The reprojection RMS must stay < 0.5 px
+// (a wrong model or corner order gives several px) and consistent with the
+// measured corner noise (≈ √2·σ per point; < 1.5·√2·σ).
+constexpr double kMaxFocalRel = 0.002;
 constexpr double kMaxPrincipalPx = 3.0;
-constexpr double kMaxDistortionRel = 0.05;
-constexpr double kMaxTranslationMm = 1.0;
+constexpr double kMaxDistortionRel = 0.03;
+constexpr double kMaxTranslationMm = 0.75;
 constexpr double kMaxRotationDeg = 0.2;
+constexpr double kMaxBaselineMm = 0.5;
 constexpr double kMaxRmsPx = 0.5;
-constexpr double kMaxCornerNoisePx = 0.3;  // sanity: the data are what the budget assumes
+constexpr double kMaxCornerNoisePx = 0.2;  // 3× the measured 0.061: the data are what the budget assumes
 
 TEST(SimStereoCalibration, Radial2RigFromSimulatedImagesMatchesTheTrueRig) {
   if (!LoadPlugins()) GTEST_SKIP() << "sim / camera_models plugins not built";
@@ -327,6 +339,7 @@ TEST(SimStereoCalibration, Radial2RigFromSimulatedImagesMatchesTheTrueRig) {
   EXPECT_EQ(res.At("views").AsInt(), static_cast<int64_t>(views.size()));
   const double rms = res.At("rms_px").AsDouble();
   EXPECT_LT(rms, kMaxRmsPx);
+  EXPECT_LT(rms, 1.5 * std::sqrt(2.0) * corner_sigma);
   std::printf("calibrate stereo: %lld views, rms %.4f px\n", static_cast<long long>(res.At("views").AsInt()), rms);
 
   const Value truth_left = truth_rig.left().ToValue(), truth_right = truth_rig.right().ToValue();
@@ -356,7 +369,7 @@ TEST(SimStereoCalibration, Radial2RigFromSimulatedImagesMatchesTheTrueRig) {
               baseline_err);
   EXPECT_LT(d.translation_mm, kMaxTranslationMm);
   EXPECT_LT(DegFromRad(d.rotation_rad), kMaxRotationDeg);
-  EXPECT_LT(baseline_err, kMaxTranslationMm);
+  EXPECT_LT(baseline_err, kMaxBaselineMm);
 }
 
 }  // namespace

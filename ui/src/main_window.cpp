@@ -40,7 +40,7 @@ const char* kCameraNames[] = {"head_left", "head_right", "wrist_left", "wrist_ri
 
 // Believed frames drawn as axes in the 3-D view (others are listed in the tree).
 const char* kShownFrames[] = {"base", "neck", "head", "head_left", "head_right", "hand_left",
-                              "hand_right", "wrist_left", "wrist_right", "target", "rect"};
+                              "hand_right", "wrist_left", "wrist_right", "target", "rect", "valve"};
 
 Transform TransformFromValue(const Value& f) {
   const std::vector<double> p = f.At("p_mm").AsDoubleList();

@@ -371,6 +371,17 @@ bool Engine::Cycle() {
   tel.command = safe;
   tel.safety_flags = flags;
   tel.frames = context_.frames();
+  // What the stages currently believe about the target (e.g. "T_base_valve" or
+  // "T_world_valve" in the run's memory) goes into the telemetry frame tree as
+  // that frame ("valve"), so displays can show it beside the simulator's truth.
+  for (const auto& [name, T] : context_.poses()) {
+    if (name.rfind("T_base_", 0) == 0) {
+      tel.frames.Set(name.substr(7), T);
+    } else if (name.rfind("T_world_", 0) == 0 && tel.frames.Has("world")) {
+      const std::string frame = name.substr(8);
+      if (!context_.poses().count("T_base_" + frame)) tel.frames.Set(frame, tel.frames.T_base("world") * T);
+    }
+  }
   tel.features = context_.features();
   tel.errors = context_.errors();
   try {
