@@ -2,6 +2,7 @@
 // scenario runs through its stages to success; abort during approach stops the
 // robot; a recording opens and scrubs; the views are not blank.
 #include <QApplication>
+#include <QDir>
 #include <QImage>
 #include <QPushButton>
 #include <QSlider>
@@ -44,7 +45,8 @@ int CountRedPixels(const QImage& img) {
   return red;
 }
 
-QString ShotDir() { return qEnvironmentVariable("VGRASP_SCREENSHOT_DIR", "."); }
+// Where screenshots go: ctest sets the build folder; never the source tree.
+QString ShotDir() { return qEnvironmentVariable("VGRASP_SCREENSHOT_DIR", QDir::tempPath()); }
 
 }  // namespace
 
