@@ -5,7 +5,8 @@
 // for radial2 that is the closed-form eq. 5 ideal pixel. Rays are computed once
 // per camera into a RayTable (pixel centres plus N anti-aliasing sub-samples
 // per pixel, and the bounds of 16x16-pixel tiles in normalised coordinates).
-// A frame is then: per tile, the primitives whose projected bounds overlap it;
+// A frame is then: per tile, the primitives whose projected footprint (convex
+// hull of a conservative solid, clipped at the near plane) can meet its rays;
 // a visibility pass (nearest hit per pixel centre); Lambertian shading; pixels
 // whose hit region (primitive, checker cell) differs from a neighbour's are
 // re-rendered with the N sub-samples (box-filter anti-aliasing); then exposure

@@ -10,6 +10,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest/QtTest>
 
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -103,6 +104,33 @@ class ConsoleTest : public QObject {
     // The believed valve (from coarse alignment's estimate) beside the simulator's true one.
     QVERIFY(window.scene()->HasFrame("valve"));
     QVERIFY(window.scene()->HasFrame("true valve"));
+    // The mark model reprojected from the believed pose was drawn in both head views.
+    QVERIFY(window.reprojected_cameras().count("head_left"));
+    QVERIFY(window.reprojected_cameras().count("head_right"));
+    // ... and it sits on the red square: the estimate went in through the believed
+    // head chain and comes back out through the same chain, so only measurement
+    // noise and head motion since the estimate separate them (a few px; the
+    // mark is ~130 px wide at this range).
+    {
+      const auto* view = window.camera("head_left");
+      const QImage img = view->image();
+      double su = 0, sv = 0;
+      int n = 0;
+      for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x) {
+          const QColor c = img.pixelColor(x, y);
+          if (c.red() > 120 && c.red() > 2 * c.green() && c.red() > 2 * c.blue()) su += x, sv += y, ++n;
+        }
+      QVERIFY(n > 100);
+      const vgrasp::ui::Overlay::Polygon* model = nullptr;
+      for (const auto& p : view->overlay().polygons)
+        if (p.color == QColor(255, 0, 255)) model = &p;
+      QVERIFY(model && model->points.size() == 4);
+      QPointF c(0, 0);
+      for (const auto& p : model->points) c += p / 4.0;
+      const double d = std::hypot(c.x() - su / n, c.y() - sv / n);
+      QVERIFY2(d < 10, qPrintable(QString("reprojected mark %1 px from the red square").arg(d)));
+    }
     window.grab().save(ShotDir() + "/console_done.png");
     // Responsiveness is a benchmark figure (docs/benchmarks.md), not an assertion.
     qInfo("UI frames handled: %d, longest %.1f ms, over 50 ms: %d", window.polls(), window.max_poll_ms(),

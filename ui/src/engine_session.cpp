@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "vgrasp/camera/camera_model.h"
 #include "vgrasp/io/resources.h"
 #include "vgrasp/plugin/registry.h"
 #include "vgrasp_ui/camera_view.h"
@@ -39,6 +40,23 @@ class EngineSession::Subscriber : public EventSubscriber {
     snap.errors = t.errors;
     snap.command = t.command;
     snap.safety_flags = t.safety_flags;
+    // Reproject the believed mark into the head cameras (the operator sees at a
+    // glance whether the estimate sits on the red square).
+    if (t.frames.Has("valve")) {
+      std::vector<double> size = {100, 100};
+      if (const Value* target = s_->task_.Find("target"))
+        if (const Value* ms = target->Find("mark_size_mm")) size = ms->AsDoubleList();
+      const double hx = 0.5 * size.at(0), hy = 0.5 * size.at(1);
+      for (const char* cam : {"head_left", "head_right"}) {
+        const CameraModel* model = s_->engine_->model().camera(cam);
+        if (!model || !t.frames.Has(cam)) continue;
+        const Transform T_cam_valve = t.frames.Get(cam, "valve");
+        std::vector<Eigen::Vector2d> px;
+        for (auto [sx, sy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
+          if (auto p = model->Project(T_cam_valve * Eigen::Vector3d(sx * hx, sy * hy, 0))) px.push_back(*p);
+        if (px.size() == 4) snap.reprojected_mark[cam] = px;
+      }
+    }
     if (auto truth = s_->engine_->backend().Truth()) {
       snap.T_world_true = truth->T_world;
       snap.truth_scalars = truth->scalars;

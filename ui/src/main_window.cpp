@@ -384,6 +384,13 @@ void MainWindow::ApplySnapshot(const Snapshot& snap) {
         ov.markers.push_back(m);
       }
     }
+    if (auto it = snap.reprojected_mark.find(cam); it != snap.reprojected_mark.end()) {
+      Overlay::Polygon model;
+      for (const auto& p : it->second) model.points.emplace_back(p.x(), p.y());
+      model.color = QColor(255, 0, 255);
+      ov.polygons.push_back(model);
+      reprojected_cameras_.insert(cam);
+    }
     // Desired features f* (teach-by-showing) on the wrist cameras during precise alignment.
     if (session_ && snap.stage == "precise_align" && cam.rfind("wrist_", 0) == 0) {
       const std::string arm = cam.substr(6);

@@ -41,6 +41,7 @@ class CameraView : public QWidget {
   void SetImage(const QImage& image);
   void SetOverlay(Overlay overlay);
   const QImage& image() const { return image_; }
+  const Overlay& overlay() const { return overlay_; }
   const QString& name() const { return name_; }
   // Resets zoom and pan to fit the image.
   void Fit();

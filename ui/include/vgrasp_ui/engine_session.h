@@ -41,6 +41,9 @@ struct Snapshot {
   Command command;
   uint32_t safety_flags = 0;
   std::map<std::string, QImage> images;           // latest converted frame per camera
+  // The mark's model (task.target.mark_size_mm about the believed valve frame)
+  // projected through each head camera's believed model: real pixels, 4 corners.
+  std::map<std::string, std::vector<Eigen::Vector2d>> reprojected_mark;
   bool images_fresh = false;                      // images changed since last take
 };
 

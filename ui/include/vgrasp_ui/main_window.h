@@ -11,6 +11,7 @@
 #include <QString>
 
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,8 @@ class MainWindow : public QMainWindow {
   // Longest time one Poll() (events + snapshot → widgets) took, and how many ran:
   // the UI's responsiveness budget is 50 ms per frame (docs/benchmarks.md).
   double max_poll_ms() const { return max_poll_ms_; }
+  // Cameras that have shown the reprojected mark model at least once (tests).
+  const std::set<std::string>& reprojected_cameras() const { return reprojected_cameras_; }
   int polls() const { return polls_; }
   int slow_polls() const { return slow_polls_; }  // polls over 50 ms
 
@@ -116,6 +119,7 @@ class MainWindow : public QMainWindow {
   double max_poll_ms_ = 0;
   int polls_ = 0;
   int slow_polls_ = 0;
+  std::set<std::string> reprojected_cameras_;
   Value last_features_ = Value::Map();  // per camera, until the stage changes  // frame robot + valve at the next snapshot
 };
 
