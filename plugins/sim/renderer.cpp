@@ -12,6 +12,10 @@
 #include <limits>
 #include <random>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "vgrasp/error.h"
 
 namespace vgrasp::sim {
@@ -288,6 +292,7 @@ std::vector<Prep> PrepareScene(const Scene& scene, const Transform& T_world_cam)
 // Tileable value noise in [-1, 1], 1024 x 1024 texels with 64 texels per lattice
 // cell (so nearest-texel lookup is smooth), two octaves; fixed, independent of the seed.
 constexpr int kNoiseN = 512, kNoisePerCell = 32;
+static_assert(kNoiseN == 1 << 9, "the vector noise lookup shifts rows by 9");
 // Stored as bytes (256 KB, cache-resident): value = (byte - 127.5) / 127.5.
 const std::vector<uint8_t>& NoiseTexture() {
   static const std::vector<uint8_t> tex = [] {
@@ -421,17 +426,37 @@ inline ShadeResult Shade(const Prep& p, float x, float y, float t, const float* 
   return out;
 }
 
-// Nearest hit over a candidate list.
-inline float Nearest(const std::vector<Prep>& preps, const std::vector<int>& cand, float x, float y,
-                     int* which) {
-  float best = kInf;
-  int b = -1;
-  for (int c : cand) {
-    const float t = Hit(preps[c], x, y);
-    if (t < best) best = t, b = c;
+// Rect or disc against NS sub-sample rays: nearest-hit update with HitRect()'s /
+// HitDisc()'s tests, a strictly nearer hit wins (the first candidate on ties);
+// a fixed count so the loop vectorises.
+template <int NS>
+inline void HitPlanarSamples(const Prep& q, int c, const float* __restrict xs, const float* __restrict ys,
+                             float* __restrict sd, int* __restrict sw) {
+  const float ex0 = q.ex[0], ex1 = q.ex[1], ex2 = q.ex[2];
+  const float ey0 = q.ey[0], ey1 = q.ey[1], ey2 = q.ey[2];
+  const float ez0 = q.ez[0], ez1 = q.ez[1], ez2 = q.ez[2];
+  const float ex_o = q.ex_o, ey_o = q.ey_o, ez_o = q.ez_o, hx = q.hx, hy = q.hy, r2 = q.r * q.r;
+  if (q.kind == ShapeKind::kRect) {
+    for (int k = 0; k < NS; ++k) {
+      const float x = xs[k], y = ys[k];
+      const float t = ez_o / (ez0 * x + ez1 * y + ez2);
+      const float su = t * (ex0 * x + ex1 * y + ex2) - ex_o;
+      const float sv = t * (ey0 * x + ey1 * y + ey2) - ey_o;
+      const bool closer = (t > kNear) & (std::fabs(su) <= hx) & (std::fabs(sv) <= hy) & (t < sd[k]);
+      sd[k] = closer ? t : sd[k];
+      sw[k] = closer ? c : sw[k];
+    }
+  } else {
+    for (int k = 0; k < NS; ++k) {
+      const float x = xs[k], y = ys[k];
+      const float t = ez_o / (ez0 * x + ez1 * y + ez2);
+      const float su = t * (ex0 * x + ex1 * y + ex2) - ex_o;
+      const float sv = t * (ey0 * x + ey1 * y + ey2) - ey_o;
+      const bool closer = (t > kNear) & (su * su + sv * sv <= r2) & (t < sd[k]);
+      sd[k] = closer ? t : sd[k];
+      sw[k] = closer ? c : sw[k];
+    }
   }
-  *which = b;
-  return best;
 }
 
 // One noiseless linear-light render (RGB floats, 0..1 nominal) into `rgb`.
@@ -457,7 +482,11 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
   thread_local std::vector<int> region;
   region.resize(static_cast<size_t>(W) * H);
   const size_t n_tiles = static_cast<size_t>(table.tiles_x) * table.tiles_y;
-  std::vector<std::vector<int>> tile_cands(n_tiles);
+  // Candidate lists per tile; reused between frames (no allocations per frame).
+  thread_local std::vector<std::vector<int>> tile_cands_buf;
+  if (tile_cands_buf.size() < n_tiles) tile_cands_buf.resize(n_tiles);
+  for (size_t i = 0; i < n_tiles; ++i) tile_cands_buf[i].clear();
+  auto& tile_cands = tile_cands_buf;
   thread_local std::vector<uint8_t> tile_uniform;  // every pixel of the tile in one region
   tile_uniform.assign(n_tiles, 0);
   std::vector<float> depth(RayTable::kTile * RayTable::kTile);
@@ -490,6 +519,26 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
     ps.off_u = p.kind == ShapeKind::kRect ? p.hx : 0.f;
     ps.off_v = p.kind == ShapeKind::kRect ? p.hy : 0.f;
   }
+
+  // Noise-textured planes: colour per texel value, built on first use this frame.
+  thread_local std::vector<float> noise_lut;
+  noise_lut.resize(preps.size() * 256 * 3);
+  std::vector<uint8_t> lut_ready(preps.size(), 0);
+  auto NoiseLut = [&](int c) {
+    float* lut = &noise_lut[static_cast<size_t>(c) * 256 * 3];
+    if (!lut_ready[c]) {
+      lut_ready[c] = 1;
+      const Material& m = *preps[c].material;
+      const PlaneShade& ps = plane_shade[c];
+      const float em = m.emission, amp = m.noise_amplitude;
+      for (int b = 0; b < 256; ++b) {
+        const float n = b * (1.f / 127.5f) - 1.f;
+        const float mod = 1.f + amp * n;
+        for (int k = 0; k < 3; ++k) lut[3 * b + k] = (ps.c1[k] - em) * mod + em;
+      }
+    }
+    return lut;
+  };
 
   for (int ty = 0; ty < table.tiles_y; ++ty) {
     for (int tx = 0; tx < table.tiles_x; ++tx) {
@@ -639,19 +688,60 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
                 region[p0 + i] = p.index * 2 + (odd ? 1 : 0);
               }
             } else {
-              const float em = m.emission, amp = m.noise_amplitude;
-              const float b0 = ps.c1[0] - em, b1 = ps.c1[1] - em, b2 = ps.c1[2] - em;
+              // The shaded colour for each of the 256 texel values (same
+              // arithmetic as the per-pixel form, so the same result).
+              float* lut = NoiseLut(c);
+              const float scale = kNoisePerCell / cell;
               const int reg = p.index * 2;
-              for (int i = a; i < e; ++i) {
+              int i = a;
+#if defined(__SSE2__)
+              // Four pixels at a time: the same IEEE operations in the same
+              // order as the scalar loop below, so bit-identical results.
+              {
+                const __m128 vex0 = _mm_set1_ps(ex0), vex1 = _mm_set1_ps(ex1), vex2 = _mm_set1_ps(ex2);
+                const __m128 vey0 = _mm_set1_ps(ey0), vey1 = _mm_set1_ps(ey1), vey2 = _mm_set1_ps(ey2);
+                const __m128 vexo = _mm_set1_ps(ex_o), veyo = _mm_set1_ps(ey_o);
+                const __m128 voffu = _mm_set1_ps(off_u), voffv = _mm_set1_ps(off_v);
+                const __m128 vscale = _mm_set1_ps(scale);
+                const __m128i vmask = _mm_set1_epi32(kNoiseN - 1);
+                auto floor_mask = [&](__m128 f) {
+                  const __m128i fi = _mm_cvttps_epi32(f);
+                  // FastFloor: minus one where truncation rounded up.
+                  const __m128i adj = _mm_castps_si128(_mm_cmplt_ps(f, _mm_cvtepi32_ps(fi)));
+                  return _mm_and_si128(_mm_add_epi32(fi, adj), vmask);
+                };
+                alignas(16) int32_t idx[4];
+                for (; i + 4 <= e; i += 4) {
+                  const __m128 x = _mm_loadu_ps(rx + i), y = _mm_loadu_ps(ry + i), t = _mm_loadu_ps(drow + i);
+                  const __m128 du = _mm_add_ps(_mm_add_ps(_mm_mul_ps(vex0, x), _mm_mul_ps(vex1, y)), vex2);
+                  const __m128 dv = _mm_add_ps(_mm_add_ps(_mm_mul_ps(vey0, x), _mm_mul_ps(vey1, y)), vey2);
+                  const __m128 su = _mm_add_ps(_mm_sub_ps(_mm_mul_ps(t, du), vexo), voffu);
+                  const __m128 sv = _mm_add_ps(_mm_sub_ps(_mm_mul_ps(t, dv), veyo), voffv);
+                  const __m128i ti = floor_mask(_mm_mul_ps(su, vscale));
+                  const __m128i tj = floor_mask(_mm_mul_ps(sv, vscale));
+                  _mm_store_si128(reinterpret_cast<__m128i*>(idx), _mm_add_epi32(_mm_slli_epi32(tj, 9), ti));
+                  for (int q = 0; q < 4; ++q) {
+                    const float* col = &lut[3 * noise_tex[idx[q]]];
+                    float* out = &rgb[(p0 + i + q) * 3];
+                    out[0] = col[0];
+                    out[1] = col[1];
+                    out[2] = col[2];
+                    region[p0 + i + q] = reg;
+                  }
+                }
+              }
+#endif
+              for (; i < e; ++i) {
                 const float x = rx[i], y = ry[i], t = drow[i];
                 const float su = t * (ex0 * x + ex1 * y + ex2) - ex_o + off_u;
                 const float sv = t * (ey0 * x + ey1 * y + ey2) - ey_o + off_v;
-                const float n = NoiseAt(noise_tex, su, sv, cell);
-                const float mod = 1.f + amp * n;
+                const int ti = FastFloor(su * scale) & (kNoiseN - 1);
+                const int tj = FastFloor(sv * scale) & (kNoiseN - 1);
+                const float* col = &lut[3 * noise_tex[tj * kNoiseN + ti]];
                 float* out = &rgb[(p0 + i) * 3];
-                out[0] = b0 * mod + em;
-                out[1] = b1 * mod + em;
-                out[2] = b2 * mod + em;
+                out[0] = col[0];
+                out[1] = col[1];
+                out[2] = col[2];
                 region[p0 + i] = reg;
               }
             }
@@ -682,14 +772,15 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
                  (t_tiles - t_start).count(), t_vis, t_shade);
     size_t total = 0;
     std::vector<int> per_prim(preps.size(), 0);
-    for (const auto& c : tile_cands) {
+    for (size_t ti = 0; ti < n_tiles; ++ti) {
+      const auto& c = tile_cands[ti];
       total += c.size();
       for (int i : c) per_prim[i]++;
     }
     std::fprintf(stderr, "render: %zu prims, %.2f candidates per tile\n", preps.size(),
-                 double(total) / tile_cands.size());
+                 double(total) / n_tiles);
     for (size_t i = 0; i < preps.size(); ++i)
-      if (per_prim[i] > static_cast<int>(tile_cands.size() / 4))
+      if (per_prim[i] > static_cast<int>(n_tiles / 4))
         std::fprintf(stderr, "  %s in %d tiles\n", scene.primitives()[preps[i].index].name.c_str(), per_prim[i]);
   }
   if (!opt.antialias || table.samples <= 1) return;
@@ -726,29 +817,96 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
   }
   const int S = table.samples;
   const float inv = 1.f / S;
+  // Noise-textured planes in Shade()'s arithmetic: albedo * mod * shade + emission
+  // per texel value (the sub-sample path must match Shade() exactly).
+  thread_local std::vector<float> noise_lut_aa;
+  noise_lut_aa.resize(preps.size() * 256 * 3);
+  std::fill(lut_ready.begin(), lut_ready.end(), 0);
+  auto NoiseLutAA = [&](int c) {
+    float* lut = &noise_lut_aa[static_cast<size_t>(c) * 256 * 3];
+    if (!lut_ready[c]) {
+      lut_ready[c] = 1;
+      const Material& m = *preps[c].material;
+      const float shade = flat_shade[c];
+      for (int b = 0; b < 256; ++b) {
+        const float n = b * (1.f / 127.5f) - 1.f;
+        const float mod = 1.f + m.noise_amplitude * n;
+        for (int k = 0; k < 3; ++k) lut[3 * b + k] = m.albedo[k] * mod * shade + m.emission;
+      }
+    }
+    return lut;
+  };
+  VGRASP_CHECK(S <= 16);  // RayTable::Build allows 1, 4, 8, 16
+  float sd[16];
+  int sw[16];
   for (const uint32_t pix : edge_list) {
     const size_t p = pix;
     const int v = static_cast<int>(p / W), u = static_cast<int>(p % W);
-    {
-      const int ty = v / RayTable::kTile;
-      const std::vector<int>& cand = tile_cands[ty * table.tiles_x + u / RayTable::kTile];
-      float acc[3] = {0, 0, 0};
-      for (int k = 0; k < S; ++k) {
-        const float x = table.sx[p * S + k], y = table.sy[p * S + k];
-        int which;
-        const float t = Nearest(preps, cand, x, y, &which);
-        ShadeResult s;
-        if (which < 0) {
-          s.rgb[0] = scene.background[0], s.rgb[1] = scene.background[1], s.rgb[2] = scene.background[2];
-        } else {
-          s = Shade(preps[which], x, y, t, light_cam, scene.light, scene.background);
+    const std::vector<int>& cand = tile_cands[(v / RayTable::kTile) * table.tiles_x + u / RayTable::kTile];
+    const float* __restrict xs = &table.sx[p * S];
+    const float* __restrict ys = &table.sy[p * S];
+    // Nearest hit per sub-sample, one candidate at a time over the S samples
+    // (first candidate wins ties, as in the visibility pass).
+    std::fill(sd, sd + S, kInf);
+    std::fill(sw, sw + S, -1);
+    for (int c : cand) {
+      const Prep& q = preps[c];
+      if (q.kind == ShapeKind::kRect || q.kind == ShapeKind::kDisc) {
+        switch (S) {
+          case 4: HitPlanarSamples<4>(q, c, xs, ys, sd, sw); break;
+          case 8: HitPlanarSamples<8>(q, c, xs, ys, sd, sw); break;
+          case 16: HitPlanarSamples<16>(q, c, xs, ys, sd, sw); break;
+          default:
+            for (int k = 0; k < S; ++k) {
+              const float t = Hit(q, xs[k], ys[k]);
+              if (t < sd[k]) sd[k] = t, sw[k] = c;
+            }
         }
-        acc[0] += s.rgb[0], acc[1] += s.rgb[1], acc[2] += s.rgb[2];
+      } else {
+        for (int k = 0; k < S; ++k) {
+          const float t = Hit(q, xs[k], ys[k]);
+          if (t < sd[k]) sd[k] = t, sw[k] = c;
+        }
       }
-      rgb[p * 3 + 0] = acc[2] * inv;  // buffer is BGR
-      rgb[p * 3 + 1] = acc[1] * inv;
-      rgb[p * 3 + 2] = acc[0] * inv;
     }
+    float acc[3] = {0, 0, 0};
+    for (int k = 0; k < S; ++k) {
+      const int which = sw[k];
+      if (which < 0) {
+        acc[0] += scene.background[0], acc[1] += scene.background[1], acc[2] += scene.background[2];
+        continue;
+      }
+      const Prep& q = preps[which];
+      const PlaneShade& ps = plane_shade[which];
+      if (!ps.planar) {
+        const ShadeResult sr = Shade(q, xs[k], ys[k], sd[k], light_cam, scene.light, scene.background);
+        acc[0] += sr.rgb[0], acc[1] += sr.rgb[1], acc[2] += sr.rgb[2];
+        continue;
+      }
+      // Planar: Shade()'s result from the per-primitive colours (ps.c1/c2 are BGR).
+      const Material& m = *q.material;
+      if (m.texture == TextureKind::kSolid) {
+        acc[0] += ps.c1[2], acc[1] += ps.c1[1], acc[2] += ps.c1[0];
+        continue;
+      }
+      const float x = xs[k], y = ys[k], t = sd[k];
+      const float su = t * Dot3(q.ex, x, y) - q.ex_o + ps.off_u;
+      const float sv = t * Dot3(q.ey, x, y) - q.ey_o + ps.off_v;
+      if (m.texture == TextureKind::kChecker) {
+        const bool odd = (FastFloor(su / m.cell_mm) + FastFloor(sv / m.cell_mm)) & 1;
+        const float* cc = odd ? ps.c2 : ps.c1;
+        acc[0] += cc[2], acc[1] += cc[1], acc[2] += cc[0];
+      } else {
+        const float scale = kNoisePerCell / m.cell_mm;
+        const int ti = FastFloor(su * scale) & (kNoiseN - 1);
+        const int tj = FastFloor(sv * scale) & (kNoiseN - 1);
+        const float* col = &NoiseLutAA(which)[3 * noise_tex[tj * kNoiseN + ti]];
+        acc[0] += col[0], acc[1] += col[1], acc[2] += col[2];
+      }
+    }
+    rgb[p * 3 + 0] = acc[2] * inv;  // buffer is BGR
+    rgb[p * 3 + 1] = acc[1] * inv;
+    rgb[p * 3 + 2] = acc[0] * inv;
   }
   if (stats) {
     size_t edges = 0;
@@ -860,7 +1018,25 @@ Image Render(const Scene& scene, const RayTable& table, const Transform& T_world
       SplitMix64(opt.seed * 0x9E3779B97F4A7C15ull ^ SplitMix64(opt.frame_index)) % span;
   const float sigma = opt.noise_sigma > 0 ? static_cast<float>(opt.noise_sigma) : 0.f;
   if (C == 3) {
-    for (size_t i = 0; i < samples; ++i)
+    size_t i = 0;
+#if defined(__SSE2__)
+    // 16 values at a time; same arithmetic and clamping as the scalar loop.
+    {
+      const __m128 vg = _mm_set1_ps(gain), vs = _mm_set1_ps(sigma), vh = _mm_set1_ps(0.5f);
+      const __m128 v0 = _mm_setzero_ps(), v255 = _mm_set1_ps(255.f);
+      auto q = [&](size_t j) {
+        const __m128 val = _mm_add_ps(_mm_add_ps(_mm_mul_ps(vg, _mm_loadu_ps(&rgb[j])),
+                                                 _mm_mul_ps(vs, _mm_loadu_ps(noise + j))), vh);
+        // std::min(255, std::max(0, val)), NaN -> 0 as in std::max(0.f, NaN).
+        return _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(val, v0), v255));
+      };
+      for (; i + 16 <= samples; i += 16) {
+        const __m128i a = _mm_packs_epi32(q(i), q(i + 4)), b = _mm_packs_epi32(q(i + 8), q(i + 12));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), _mm_packus_epi16(a, b));
+      }
+    }
+#endif
+    for (; i < samples; ++i)
       out[i] = static_cast<uint8_t>(std::min(255.f, std::max(0.f, gain * rgb[i] + sigma * noise[i] + 0.5f)));
   } else {
     for (size_t p = 0; p < n; ++p) {
