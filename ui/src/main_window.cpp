@@ -490,7 +490,8 @@ void MainWindow::ApplySnapshot(const Snapshot& snap) {
     if (auto it = snap.T_world_true.find("valve"); it != snap.T_world_true.end()) {
       const Eigen::Vector3d valve = it->second.translation();
       center = 0.5 * (center + valve);
-      distance = std::max(2500.0, 1.3 * (valve - T_world_base.translation()).norm());
+      // VTK's default 30° view angle shows about 0.5 x distance: 2.4 x the separation frames both.
+      distance = std::max(3000.0, 2.4 * (valve - T_world_base.translation()).norm() + 800);
     }
     scene_->LookAt(center, distance);
   }
