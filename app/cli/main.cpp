@@ -9,6 +9,18 @@
 
 namespace {
 
+// What each command group is for, in `vgrasp --help`.
+std::string GroupDescription(const std::string& path) {
+  static const std::map<std::string, std::string> descriptions = {
+      {"calibrate", "Calibrate cameras, stereo rigs and the head-eye transform"},
+      {"camera", "Project, unproject, undistort and convert with a camera model"},
+      {"measure", "Measure colour marks and rectangle poses in images"},
+      {"simulate", "Images and calibration data from the simulator"},
+  };
+  auto it = descriptions.find(path);
+  return it != descriptions.end() ? it->second : path + " commands";
+}
+
 CLI::App* FindOrAddGroup(CLI::App& root, const std::vector<std::string>& parts, size_t n,
                          std::map<std::string, CLI::App*>& groups) {
   CLI::App* parent = &root;
@@ -17,7 +29,7 @@ CLI::App* FindOrAddGroup(CLI::App& root, const std::vector<std::string>& parts, 
     path += (i ? " " : "") + parts[i];
     auto it = groups.find(path);
     if (it == groups.end()) {
-      CLI::App* group = parent->add_subcommand(parts[i], parts[i] + " commands");
+      CLI::App* group = parent->add_subcommand(parts[i], GroupDescription(path));
       group->require_subcommand(1);
       it = groups.emplace(path, group).first;
     }
