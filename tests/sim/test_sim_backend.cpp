@@ -187,15 +187,21 @@ TEST(SimBackend, BaseRespectsVelocityAndAccelerationLimits) {
   EXPECT_NEAR((now.head<2>() - start.head<2>()).norm(), v * v / (2 * a) + v * (T - v / a), 1.0);
 }
 
-TEST(SimBackend, CamerasCaptureAtTheirRates) {
-  LoadPluginsOrSkip();
+// The default scenario rendered without anti-aliasing: tests that count frames
+// need the renders, not their quality.
+Value DefaultScenarioWithoutAntialiasing() {
   Value doc = DefaultScenario();
   Value sim_v = doc.At("sim");
   Value render = sim_v.At("render");
   render.Set("antialias_samples", 1);
   sim_v.Set("render", render);
   doc.Set("sim", sim_v);
-  SimBackend sim(ParseSimScenario(doc), 0);
+  return doc;
+}
+
+TEST(SimBackend, CamerasCaptureAtTheirRates) {
+  LoadPluginsOrSkip();
+  SimBackend sim(ParseSimScenario(DefaultScenarioWithoutAntialiasing()), 0);
   std::map<std::string, int> fresh;
   for (int k = 0; k < 100; ++k) {  // one simulated second at 100 Hz
     const Observation o = sim.Observe();
@@ -212,13 +218,7 @@ TEST(SimBackend, CamerasCaptureAtTheirRates) {
 
 TEST(SimBackend, OnlyActiveCamerasRender) {
   LoadPluginsOrSkip();
-  Value doc = DefaultScenario();
-  Value sim_v = doc.At("sim");
-  Value render = sim_v.At("render");
-  render.Set("antialias_samples", 1);
-  sim_v.Set("render", render);
-  doc.Set("sim", sim_v);
-  SimBackend sim(ParseSimScenario(doc), 0);
+  SimBackend sim(ParseSimScenario(DefaultScenarioWithoutAntialiasing()), 0);
   auto run_half_second = [&] {
     std::map<std::string, int> fresh;
     for (int k = 0; k < 50; ++k) {
