@@ -63,6 +63,7 @@ Value ResidualsValue(const HeadEyeResult& r) {
     v.Set("rotation_deg", s.rotation_deg);
     v.Set("translation_mm", s.translation_mm);
     v.Set("translation_error_mm", VectorToValue(s.translation_error_mm));
+    v.Set("rotation_error_deg", VectorToValue(s.rotation_error_deg));
     list.Append(v);
   }
   return list;

@@ -7,6 +7,8 @@
 #include <iostream>
 #include <thread>
 
+#include <opencv2/core/utility.hpp>
+
 #include "vgrasp/engine/recorder.h"
 #include "vgrasp/io/resources.h"
 #include "vgrasp/io/yaml.h"
@@ -94,6 +96,14 @@ int ExitCodeFor(const RunSummary& s) {
 }
 
 TaskRunResult RunTask(const Value& scenario, const TaskRunOptions& options) {
+  // The perception plugin's OpenCV calls work on small masks and windows: its
+  // worker threads (TBB) only spin (≈ 6 % of a headless run's CPU); trials bring
+  // their own parallelism (--jobs).
+  static const bool single_threaded_opencv = [] {
+    cv::setNumThreads(1);
+    return true;
+  }();
+  (void)single_threaded_opencv;
   const auto wall0 = std::chrono::steady_clock::now();
   Engine engine(Engine::Setup::FromScenario(scenario, options.seed));
   auto scorer = std::make_shared<TaskScorer>(&engine.backend(), engine.scheduler().stages());

@@ -127,26 +127,37 @@ std::optional<Eigen::Vector2d> OpenCvCamera::ProjectWithJacobians(
 // OpenCV's fixed-point iteration starts too); a damped step keeps it inside
 // the region where the map is invertible for strong distortion.
 Eigen::Vector3d OpenCvCamera::Unproject(const Eigen::Vector2d& pixel) const {
+  // Newton on distort(x) = target with a backtracking line search. Every accepted
+  // trial's residual and Jacobian are reused by the next iteration, so a step costs
+  // one model evaluation; the loop stops at the rounding floor (Newton converges
+  // quadratically, so that is a handful of steps from the undistorted guess).
   const Eigen::Vector2d target((pixel.x() - p_[2]) / p_[0], (pixel.y() - p_[3]) / p_[1]);
+  const double floor = 4e-16 * std::max(1.0, target.norm());
   Eigen::Vector2d x = target;
   Eigen::Matrix2d J;
-  double err = std::numeric_limits<double>::infinity();
-  for (int it = 0; it < 100; ++it) {
-    const Eigen::Vector2d r = DistortNormalized(x, &J, nullptr) - target;
-    const double e = r.norm();
-    if (e < 1e-16 * std::max(1.0, target.norm())) break;
-    Eigen::Vector2d step = J.partialPivLu().solve(r);
+  Eigen::Vector2d r = DistortNormalized(x, &J, nullptr) - target;
+  double e = r.norm();
+  for (int it = 0; it < 50 && e > floor; ++it) {
+    const double det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
+    if (!(std::abs(det) > 0)) break;
+    const Eigen::Vector2d step(( J(1, 1) * r.x() - J(0, 1) * r.y()) / det,
+                               (-J(1, 0) * r.x() + J(0, 0) * r.y()) / det);
     if (!step.allFinite()) break;
-    // Backtrack when a full step would increase the residual.
     double t = 1;
+    bool improved = false;
     for (int k = 0; k < 30; ++k) {
       const Eigen::Vector2d trial = x - t * step;
-      if ((DistortNormalized(trial, nullptr, nullptr) - target).norm() < e) break;
+      Eigen::Matrix2d J_trial;
+      const Eigen::Vector2d r_trial = DistortNormalized(trial, &J_trial, nullptr) - target;
+      const double e_trial = r_trial.norm();
+      if (e_trial < e) {
+        x = trial, r = r_trial, J = J_trial, e = e_trial;
+        improved = true;
+        break;
+      }
       t *= 0.5;
     }
-    x -= t * step;
-    if ((t * step).norm() < 1e-17 * std::max(1.0, x.norm()) && e >= err) break;
-    err = e;
+    if (!improved) break;  // at the rounding floor of this pixel
   }
   return {x.x(), x.y(), 1.0};
 }

@@ -34,21 +34,30 @@ class Refined : public HeadEyeCalibrator {
   explicit Refined(const Value& p) {
     params_.loss = p.GetString("loss", "huber");
     params_.loss_scale = p.GetDouble("loss_scale", 4.0);
-    params_.rounds = static_cast<int>(p.GetInt("rounds", 3));
+    params_.rounds = static_cast<int>(p.GetInt("rounds", 0));
     params_.max_iterations = static_cast<int>(p.GetInt("max_iterations", 100));
     params_.per_axis_noise = p.GetBool("per_axis_noise", false);
     params_.base_frame = p.GetString("residual_frame", "camera") == "base";
     params_.separable = p.GetString("mode", "joint") == "separable";
+    params_.noise = p.GetString("noise", "vce");
+    params_.sigma_rot_deg = p.GetDouble("sigma_rot_deg", 0.1);
+    params_.sigma_t_mm = p.GetDouble("sigma_t_mm", 1.0);
   }
   static ParamSchema Schema() {
     ParamSchema s;
     s.String("loss", "huber", "robust loss on each sample's whitened residual", {"huber", "cauchy", "none"})
         .Number("loss_scale", 4.0, "robust loss scale, in units of the estimated noise")
-        .Integer("rounds", 3, "noise re-estimation rounds")
+        .Integer("rounds", 0, "noise re-estimation rounds at most; 0: automatic (vce: until σ changes < 0.1 %, at most 20; mad: 3)")
         .Integer("max_iterations", 100, "Levenberg-Marquardt iterations per round")
         .Bool("per_axis_noise", false, "estimate the translation noise per axis (default: one value for all axes)")
         .String("mode", "joint", "joint: rotation and translation together; separable: rotations first",
                 {"joint", "separable"})
+        .String("noise", "vce",
+                "noise scales: vce (variance components: residual sums over each group's redundancy), "
+                "mad (1.4826·MAD of the residuals), fixed (sigma_rot_deg, sigma_t_mm as given)",
+                {"vce", "mad", "fixed"})
+        .Number("sigma_rot_deg", 0.1, "noise: fixed — rotation noise of a camera pose, per axis (deg)")
+        .Number("sigma_t_mm", 1.0, "noise: fixed — translation noise of a camera pose, per axis (mm)")
         .String("residual_frame", "camera", "compare each sample's pattern pose in the camera or in the base",
                 {"camera", "base"});
     return s;

@@ -37,11 +37,15 @@ Eigen::Vector3d RefineZyz(const std::vector<AxisPair>& axes, const Eigen::Vector
 struct RefinedParams {
   std::string loss = "huber";   // huber | cauchy | none
   double loss_scale = 4.0;      // in units of the estimated noise (whitened)
-  int rounds = 3;               // noise re-estimation rounds
+  int rounds = 0;               // noise rounds at most; 0: vce until σ changes < 0.1 % (≤ 20), mad 3
   int max_iterations = 100;
   bool per_axis_noise = false;
   bool separable = false;       // rotations from rotation residuals first, then translations
-  bool base_frame = false;      // residuals on T_base_pattern_i (base axes) instead of T_cam_pattern_i   // translation noise σ per camera axis (else one σ)
+  bool base_frame = false;      // residuals on T_base_pattern_i (base axes) instead of T_cam_pattern_i
+  std::string noise = "vce";    // vce: variance components with redundancy; mad: 1.4826·MAD of the residuals;
+                                // fixed: sigma_rot_deg / sigma_t_mm as given (known measurement noise)
+  double sigma_rot_deg = 0.1;
+  double sigma_t_mm = 1.0;
 };
 // Joint NLS over T_head_cam and T_base_pattern (nls.cpp).
 HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options,

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "methods.h"
+#include "vgrasp/calib/head_eye_diagnostics.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/math/statistics.h"
 
@@ -155,88 +156,191 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   // directly, so every pair is implicitly used (and no pair is counted twice).
   Transform X = init.T_head_cam;
   Transform Y = init.T_base_pattern;
+  const int n = static_cast<int>(samples.size());
   double scale_mm = 0;  // typical magnitude of the camera translations (for noise floors)
-  for (const auto& s : samples) scale_mm += s.T_cam_pattern.translation().norm() / samples.size();
+  for (const auto& s : samples) scale_mm += s.T_cam_pattern.translation().norm() / n;
   scale_mm = std::max(scale_mm, 1e-12);
+  const bool vce = params.noise == "vce";
 
-  int total_iterations = 0;
+  // Residual blocks of one problem at the current X, Y, whitened by σ.
+  // stage 0: joint; 1: rotations only; 2: translations only (rotations fixed).
   double sigma_rot = 0;
   Eigen::Vector3d sigma_t = Eigen::Vector3d::Zero();
-  for (int round = 0; round < std::max(1, params.rounds); ++round) {
-    // Robust noise estimate from the current residuals (1.4826·MAD about 0),
-    // with floors so noise-free data stay well posed. Scaling the input
-    // translations scales σ_t alike: the solution does not depend on units.
-    const std::vector<Residual6> res = CameraResiduals(samples, X, Y, params.base_frame);
-    std::vector<double> rot_abs, t_abs[3];
+  double dX[6], dY[6];
+  auto build = [&](ceres::Problem* problem, int stage, bool with_loss) {
+    std::fill(dX, dX + 6, 0.0);
+    std::fill(dY, dY + 6, 0.0);
+    for (const auto& s : samples) {
+      const Transform A = s.T_base_head.inverse();
+      auto* f = new SampleResidual{A.rotation(),
+                                   X.rotation(),
+                                   Y.rotation(),
+                                   s.T_cam_pattern.rotation(),
+                                   A.translation(),
+                                   X.translation(),
+                                   Y.translation(),
+                                   s.T_cam_pattern.translation(),
+                                   1.0 / sigma_rot,
+                                   stage == 1 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(sigma_t.cwiseInverse()),
+                                   params.base_frame};
+      ceres::LossFunction* loss = nullptr;
+      const double a = params.loss_scale;
+      if (with_loss && params.loss == "huber") loss = new ceres::HuberLoss(a);
+      else if (with_loss && params.loss == "cauchy") loss = new ceres::CauchyLoss(a);
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<SampleResidual, 6, 6, 6>(f), loss, dX, dY);
+    }
+  };
+
+  // Robust start (and the whole estimate for noise: mad): 1.4826·MAD about 0
+  // of the residual components, with floors so noise-free data stay well
+  // posed. Scaling the input translations scales σ_t alike: the solution does
+  // not depend on units.
+  auto mad_noise = [&](const std::vector<Residual6>& res) {
+    std::vector<double> rot_abs, t_abs[3], all;
     for (const auto& r : res) {
       for (int k = 0; k < 3; ++k) {
         rot_abs.push_back(std::abs(r.rot[k]));
         t_abs[k].push_back(std::abs(r.t[k]));
+        all.push_back(std::abs(r.t[k]));
       }
     }
     sigma_rot = std::max(1.4826 * Median(rot_abs), 1e-12);
-    for (int k = 0; k < 3; ++k) sigma_t[k] = std::max(1.4826 * Median(t_abs[k]), 1e-12 * scale_mm);
-    if (!params.per_axis_noise) {
-      std::vector<double> all(t_abs[0]);
-      all.insert(all.end(), t_abs[1].begin(), t_abs[1].end());
-      all.insert(all.end(), t_abs[2].begin(), t_abs[2].end());
-      sigma_t.setConstant(std::max(1.4826 * Median(all), 1e-12 * scale_mm));
-    }
+    for (int k = 0; k < 3; ++k)
+      sigma_t[k] = params.per_axis_noise ? std::max(1.4826 * Median(t_abs[k]), 1e-12 * scale_mm)
+                                         : std::max(1.4826 * Median(all), 1e-12 * scale_mm);
+  };
 
-    // stage 0: joint; 1: rotations only; 2: translations only (rotations fixed).
-    auto solve_stage = [&](int stage) {
-      double dX[6] = {0, 0, 0, 0, 0, 0}, dY[6] = {0, 0, 0, 0, 0, 0};
-      ceres::Problem problem;
-      for (const auto& s : samples) {
-        const Transform A = s.T_base_head.inverse();
-        auto* f = new SampleResidual{A.rotation(),
-                                     X.rotation(),
-                                     Y.rotation(),
-                                     s.T_cam_pattern.rotation(),
-                                     A.translation(),
-                                     X.translation(),
-                                     Y.translation(),
-                                     s.T_cam_pattern.translation(),
-                                     1.0 / sigma_rot,
-                                     stage == 1 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(sigma_t.cwiseInverse()),
-                                     params.base_frame};
-        ceres::LossFunction* loss = nullptr;
-        const double a = params.loss_scale;
-        if (params.loss == "huber") loss = new ceres::HuberLoss(a);
-        else if (params.loss == "cauchy") loss = new ceres::CauchyLoss(a);
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SampleResidual, 6, 6, 6>(f), loss, dX, dY);
+  // Variance components (Helmert / Förstner): σ_g² = Σ_{rows in g} e² / r_g,
+  // with r_g = Σ_{rows in g} (1 − h_jj) the group's share of the redundancy
+  // 6n − 12 (h = diagonal of the hat matrix of the whitened Jacobian at the
+  // solution). This is the unbiased (REML-type) estimate: fitted residuals
+  // are smaller than the noise by exactly the part the 12 unknowns absorb,
+  // and how that part splits between rotation and translation rows depends
+  // on the geometry — a plain MAD or rms of the residuals (the ML estimate)
+  // under-estimates the group that absorbs more. Gross outliers are left
+  // out of the sums (below).
+  auto vce_noise = [&](const std::vector<Residual6>& res) {
+    double mad_rot = 0;
+    Eigen::Vector3d mad_t;
+    {
+      const double keep_r = sigma_rot;
+      const Eigen::Vector3d keep_t = sigma_t;
+      mad_noise(res);
+      mad_rot = sigma_rot;
+      mad_t = sigma_t;
+      sigma_rot = keep_r;
+      sigma_t = keep_t;
+    }
+    // Only gross outliers are left out (4x the χ² bound in variance, as the
+    // robust start of FindOutlierSamples): the MAD of a few fitted residuals
+    // is itself low, and dropping clean samples would bias σ low.
+    const double bound = 4 * ChiSquareQuantile(1.0 - 0.01 / std::max(1, n), 3);
+    std::vector<bool> use(n, true);
+    for (int i = 0; i < n; ++i) {
+      const double zr = (res[i].rot / mad_rot).squaredNorm();
+      const double zt = res[i].t.cwiseQuotient(mad_t).squaredNorm();
+      use[i] = zr <= bound && zt <= bound;
+    }
+    ceres::Problem problem;
+    build(&problem, 0, /*with_loss=*/false);
+    ceres::Problem::EvaluateOptions eo;
+    eo.apply_loss_function = false;
+    ceres::CRSMatrix crs;
+    std::vector<double> e;
+    problem.Evaluate(eo, nullptr, &e, nullptr, &crs);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    for (int r = 0; r < crs.num_rows; ++r)
+      for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
+    const Eigen::MatrixXd N = J.transpose() * J;
+    const Eigen::MatrixXd Ninv = N.completeOrthogonalDecomposition().pseudoInverse();
+    double num_r = 0, red_r = 0;
+    Eigen::Vector3d num_t = Eigen::Vector3d::Zero(), red_t = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      if (!use[i]) continue;
+      for (int k = 0; k < 6; ++k) {
+        const int row = 6 * i + k;
+        const double h = J.row(row) * Ninv * J.row(row).transpose();
+        const double raw2 = k < 3 ? res[i].rot[k] * res[i].rot[k] : res[i].t[k - 3] * res[i].t[k - 3];
+        if (k < 3) {
+          num_r += raw2;
+          red_r += 1 - h;
+        } else {
+          num_t[k - 3] += raw2;
+          red_t[k - 3] += 1 - h;
+        }
       }
-      if (stage != 0) {
-        const std::vector<int> fixed = stage == 1 ? std::vector<int>{3, 4, 5} : std::vector<int>{0, 1, 2};
-        problem.SetManifold(dX, new ceres::SubsetManifold(6, fixed));
-        problem.SetManifold(dY, new ceres::SubsetManifold(6, fixed));
-      }
-      ceres::Solver::Options opts;
-      TightOptions(&opts, params.max_iterations);
-      ceres::Solver::Summary summary;
-      ceres::Solve(opts, &problem, &summary);
-      total_iterations += static_cast<int>(summary.iterations.size());
-      X = MakeTransform(X.rotation() * RotationFromAxisAngle(Eigen::Vector3d(dX[0], dX[1], dX[2])),
-                        X.translation() + Eigen::Vector3d(dX[3], dX[4], dX[5]));
-      Y = MakeTransform(Y.rotation() * RotationFromAxisAngle(Eigen::Vector3d(dY[0], dY[1], dY[2])),
-                        Y.translation() + Eigen::Vector3d(dY[3], dY[4], dY[5]));
-    };
+    }
+    // Too little redundancy in a group (e.g. 3 samples): keep the robust scale.
+    const double min_red = 1.0;
+    sigma_rot = red_r >= min_red ? std::max(std::sqrt(num_r / red_r), 1e-12) : mad_rot;
+    if (params.per_axis_noise) {
+      for (int k = 0; k < 3; ++k)
+        sigma_t[k] = red_t[k] >= min_red ? std::max(std::sqrt(num_t[k] / red_t[k]), 1e-12 * scale_mm) : mad_t[k];
+    } else {
+      const double rt = red_t.sum();
+      sigma_t.setConstant(rt >= min_red ? std::max(std::sqrt(num_t.sum() / rt), 1e-12 * scale_mm) : mad_t[0]);
+    }
+  };
+
+  int total_iterations = 0;
+  auto solve_stage = [&](int stage) {
+    ceres::Problem problem;
+    build(&problem, stage, /*with_loss=*/true);
+    if (stage != 0) {
+      const std::vector<int> fixed = stage == 1 ? std::vector<int>{3, 4, 5} : std::vector<int>{0, 1, 2};
+      problem.SetManifold(dX, new ceres::SubsetManifold(6, fixed));
+      problem.SetManifold(dY, new ceres::SubsetManifold(6, fixed));
+    }
+    ceres::Solver::Options opts;
+    TightOptions(&opts, params.max_iterations);
+    ceres::Solver::Summary summary;
+    ceres::Solve(opts, &problem, &summary);
+    total_iterations += static_cast<int>(summary.iterations.size());
+    X = MakeTransform(X.rotation() * RotationFromAxisAngle(Eigen::Vector3d(dX[0], dX[1], dX[2])),
+                      X.translation() + Eigen::Vector3d(dX[3], dX[4], dX[5]));
+    Y = MakeTransform(Y.rotation() * RotationFromAxisAngle(Eigen::Vector3d(dY[0], dY[1], dY[2])),
+                      Y.translation() + Eigen::Vector3d(dY[3], dY[4], dY[5]));
+  };
+
+  // Rounds: noise estimate, then a solve with it. Variance components are a
+  // fixed-point iteration; it stops once σ changes by less than 0.1 %
+  // (typically 3-8 rounds; `rounds` is the maximum; 0: 20 for vce, 3 else).
+  const int max_rounds = params.rounds > 0 ? params.rounds : (vce ? 20 : 3);  // 0: automatic
+  int rounds = 0;
+  double prev_rot = -1;
+  Eigen::Vector3d prev_t = Eigen::Vector3d::Constant(-1);
+  for (int round = 0; round < max_rounds; ++round) {
+    ++rounds;
+    const std::vector<Residual6> res = CameraResiduals(samples, X, Y, params.base_frame);
+    if (params.noise == "fixed") {
+      sigma_rot = RadFromDeg(params.sigma_rot_deg);
+      sigma_t.setConstant(params.sigma_t_mm);
+    } else if (round == 0 || !vce) {
+      mad_noise(res);
+    } else {
+      vce_noise(res);
+    }
+    const bool converged = vce && round >= 2 && std::abs(sigma_rot / prev_rot - 1) < 1e-3 &&
+                           (sigma_t.cwiseQuotient(prev_t) - Eigen::Vector3d::Ones()).cwiseAbs().maxCoeff() < 1e-3;
+    prev_rot = sigma_rot;
+    prev_t = sigma_t;
     if (params.separable) {
       solve_stage(1);
       solve_stage(2);
     } else {
       solve_stage(0);
     }
+    if (converged) break;
   }
   result.T_head_cam = X;
   result.T_base_pattern = Y;
   FinishHeadEyeResult(samples, &result, /*keep_base_pattern=*/true);
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "%s NLS over T_head_cam and T_base_pattern from shen2007, %s loss, %d rounds, %d iterations; "
+                "%s NLS over T_head_cam and T_base_pattern from shen2007, %s loss, %s noise, %d rounds, %d iterations; "
                 "noise estimate %.3g deg, [%.3g %.3g %.3g] mm",
-                params.separable ? "separable" : "joint", params.loss.c_str(), std::max(1, params.rounds), total_iterations, DegFromRad(sigma_rot), sigma_t[0],
-                sigma_t[1], sigma_t[2]);
+                params.separable ? "separable" : "joint", params.loss.c_str(), params.noise.c_str(), rounds,
+                total_iterations, DegFromRad(sigma_rot), sigma_t[0], sigma_t[1], sigma_t[2]);
   result.message = buf;
   return result;
 }

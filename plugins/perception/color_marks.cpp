@@ -28,7 +28,10 @@ class ColorMarks : public FeatureDetector {
       return f;
     }
     const cv::Mat bgr(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.data()));
-    for (const cv::Rect& roi : CoarseRegions(bgr, color_, step_, min_area_px_, 2 * step_ + 2)) {
+    // Only the frame's valid region (a tracking window) is scanned.
+    const ImageRect w = image.ValidRect();
+    const cv::Rect valid(w.x, w.y, w.width, w.height);
+    for (const cv::Rect& roi : CoarseRegions(bgr, color_, step_, min_area_px_, 2 * step_ + 2, valid)) {
       for (const ColorBlob& c : FineComponents(bgr, roi, color_, morph_px_, min_area_px_)) {
         Blob b;
         b.centroid = {c.centroid.x, c.centroid.y};

@@ -142,25 +142,32 @@ cv::Mat ColorScore(const cv::Mat& bgr, const ColorSpec& c) {
 }
 
 std::vector<cv::Rect> CoarseRegions(const cv::Mat& bgr, const ColorSpec& c, int step,
-                                    double min_area_px, int pad_px) {
-  // Every step-th pixel of every step-th row, tested directly (no resize).
+                                    double min_area_px, int pad_px, const cv::Rect& valid) {
+  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  const cv::Rect area = valid.area() > 0 ? (valid & image) : image;
+  std::vector<cv::Rect> rects;
+  if (area.area() <= 0) return rects;
+  // Every step-th pixel of every step-th row, tested directly (no resize); only
+  // the grid cells whose sample pixel lies in `area` (cells [c0, c1) x [r0, r1)).
+  const int c0 = (area.x + step - 1) / step, r0 = (area.y + step - 1) / step;
+  const int c1 = std::min(bgr.cols / step, (area.x + area.width + step - 1) / step);
+  const int r1 = std::min(bgr.rows / step, (area.y + area.height + step - 1) / step);
+  if (c1 <= c0 || r1 <= r0) return rects;
   const HsvTest test(c);
-  cv::Mat mask(bgr.rows / step, bgr.cols / step, CV_8U);
+  cv::Mat mask(r1 - r0, c1 - c0, CV_8U);
   for (int v = 0; v < mask.rows; ++v) {
-    const uint8_t* in = bgr.ptr<uint8_t>(v * step);
+    const uint8_t* in = bgr.ptr<uint8_t>((v + r0) * step);
     uint8_t* out = mask.ptr<uint8_t>(v);
-    for (int u = 0; u < mask.cols; ++u) out[u] = test(in + 3 * u * step) ? 255 : 0;
+    for (int u = 0; u < mask.cols; ++u) out[u] = test(in + 3 * (u + c0) * step) ? 255 : 0;
   }
   cv::Mat labels;
   const std::vector<LabelBox> boxes = Label(mask, &labels);
-  std::vector<cv::Rect> rects;
-  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
   for (size_t i = 1; i < boxes.size(); ++i) {
     if (boxes[i].area * double(step * step) < min_area_px / 4) continue;
-    const cv::Rect b = boxes[i].rect();
+    const cv::Rect b = boxes[i].rect() + cv::Point(c0, r0);
     cv::Rect r(b.x * step - pad_px, b.y * step - pad_px, b.width * step + 2 * pad_px + step,
                b.height * step + 2 * pad_px + step);
-    rects.push_back(r & image);
+    rects.push_back(r & area);
   }
   // Merge overlapping regions so a blob is processed once.
   bool merged = true;

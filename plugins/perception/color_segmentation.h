@@ -31,8 +31,12 @@ cv::Mat ColorMask(const cv::Mat& bgr, const ColorSpec& c);
 cv::Mat ColorScore(const cv::Mat& bgr, const ColorSpec& c);
 // Candidate regions (full-resolution rectangles, padded, merged) from a pass over
 // every `step`-th pixel. Regions smaller than min_area_px/4 are dropped.
+// `valid` (tracking window, Image::ValidRect(); empty = the whole image): only
+// pixels inside it are read and regions are clipped to it. The sampling grid
+// stays the whole image's (every step-th row/column from 0), so a mark inside
+// the window gives exactly the regions of a whole-image pass.
 std::vector<cv::Rect> CoarseRegions(const cv::Mat& bgr, const ColorSpec& c, int step,
-                                    double min_area_px, int pad_px);
+                                    double min_area_px, int pad_px, const cv::Rect& valid = cv::Rect());
 
 struct ColorBlob {
   cv::Rect bbox;            // full-image coordinates

@@ -30,6 +30,7 @@ struct CommonEstimatorParams {
   double pixel_sigma = 0.3;        // px, for the covariance
   double fronto_parallel_deg = 5;  // flag below this tilt
   double symmetry_margin_deg = 10; // flag symmetric choices closer than this
+  bool sigma_from_residuals = false;  // covariance: a-posteriori σ from the corner residuals
   static void AddTo(ParamSchema& s);
   static CommonEstimatorParams From(const Value& p);
 };
@@ -53,5 +54,11 @@ struct RefineResult {
 RefineResult RefineStereo(const RectangleObservation& obs, const Transform& T_init,
                           const std::array<Eigen::Vector2d, 4>& left,
                           const std::array<Eigen::Vector2d, 4>* right, int max_iterations);
+// The same pose refined on the detectors' sub-pixel EDGE samples instead of the
+// corners (Quad::side_points of both quads): the sum over both images of the
+// squared distances (ideal px) of every side's samples to the projection of the
+// fixed-size model's side. Sides are associated to the model by T_init. Fails
+// (ok = false) when a quad carries no side points or the association is unclear.
+RefineResult RefineStereoEdges(const RectangleObservation& obs, const Transform& T_init, int max_iterations);
 
 }  // namespace vgrasp::perception

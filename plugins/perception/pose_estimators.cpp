@@ -20,7 +20,10 @@ void CommonEstimatorParams::AddTo(ParamSchema& s) {
       .Number("fronto_parallel_deg", 5,
               "flag near_fronto_parallel when the mark's normal is within this angle of the line of sight")
       .Number("symmetry_margin_deg", 10,
-              "flag symmetry_ambiguous when the runner-up symmetric equivalent is this close to the choice");
+              "flag symmetry_ambiguous when the runner-up symmetric equivalent is this close to the choice")
+      .Bool("sigma_from_residuals", false,
+            "scale the covariance by the a-posteriori corner noise (residual sum of squares over its "
+            "degrees of freedom) instead of the fixed pixel_sigma");
 }
 
 CommonEstimatorParams CommonEstimatorParams::From(const Value& p) {
@@ -28,6 +31,7 @@ CommonEstimatorParams CommonEstimatorParams::From(const Value& p) {
   c.pixel_sigma = p.GetDouble("pixel_sigma", c.pixel_sigma);
   c.fronto_parallel_deg = p.GetDouble("fronto_parallel_deg", c.fronto_parallel_deg);
   c.symmetry_margin_deg = p.GetDouble("symmetry_margin_deg", c.symmetry_margin_deg);
+  c.sigma_from_residuals = p.GetBool("sigma_from_residuals", c.sigma_from_residuals);
   if (!(c.pixel_sigma > 0)) p.At("pixel_sigma").Fail("pixel_sigma must be > 0");
   return c;
 }
@@ -122,8 +126,15 @@ void FinishEstimate(const RectangleObservation& obs, const CommonEstimatorParams
   double ss = 0;
   for (double r : est->residuals_px) ss += r * r;
   est->rms_px = est->residuals_px.empty() ? 0 : std::sqrt(ss / est->residuals_px.size());
+  // The a-posteriori σ: 2 coordinates per residual, 6 pose parameters. With one
+  // camera (8 coordinates, 2 degrees of freedom) it is very uncertain, so it is
+  // used for stereo estimates only; the fixed pixel_sigma otherwise.
+  double sigma = cp.pixel_sigma;
+  const int dof = 2 * static_cast<int>(est->residuals_px.size()) - 6;
+  if (cp.sigma_from_residuals && stereo && dof > 0 && std::isfinite(ss))
+    sigma = std::max(1e-3, std::sqrt(ss / dof));  // (floor: exact corners are not infinitely certain)
   est->covariance = CornerPoseCovariance(est->T_cam_rect, w, h, *obs.left, stereo ? obs.right : nullptr,
-                                         stereo ? &obs.T_right_left : nullptr, cp.pixel_sigma);
+                                         stereo ? &obs.T_right_left : nullptr, sigma);
   const Eigen::Vector3d a = est->T_cam_rect.linear().col(2);
   const Eigen::Vector3d p = est->T_cam_rect.translation();
   const double tilt = std::acos(std::clamp(a.dot(p.normalized()), -1.0, 1.0));
@@ -166,6 +177,7 @@ class ShapeConstraintStereo : public PoseEstimator {
       : cp_(CommonEstimatorParams::From(p)),
         fallback_(p.GetBool("monocular_fallback", true)),
         refine_(p.GetBool("refine", true)),
+        edges_(p.GetBool("refine_edges", true)),
         max_iterations_(static_cast<int>(p.GetInt("max_iterations", 20))) {}
 
   PoseEstimate Estimate(const RectangleObservation& obs) const override {
@@ -184,6 +196,8 @@ class ShapeConstraintStereo : public PoseEstimator {
     }
     est.left_corners = rl.corners;
     Transform T = rl.T_cam_rect;
+    bool switched = false;  // stereo chose the other side assignment
+    double symmetry_margin = rl.symmetry_margin_rad;
     if (have_right) {
       // The right camera's own chapter estimate, with corners matched to the
       // left ones (so both sit on the same symmetric branch), mapped into left.
@@ -216,24 +230,73 @@ class ShapeConstraintStereo : public PoseEstimator {
         const Transform T_tri = FitRigid(M, P);
         if (T_tri.linear().allFinite() && T_tri.translation().z() > 0) inits.push_back(T_tri);
       }
-      auto cost = [&](const Transform& Tc) {
+      auto cost_for = [&](const Transform& Tc, const std::array<Eigen::Vector2d, 4>& L,
+                          const std::array<Eigen::Vector2d, 4>& R) {
         double c = 0;
-        for (double r : CornerResidualsPx(Tc, w, h, *obs.left, *est.left_corners)) c += std::isfinite(r) ? r * r : 1e12;
-        for (double r : CornerResidualsPx(obs.T_right_left * Tc, w, h, *obs.right, rc)) c += std::isfinite(r) ? r * r : 1e12;
+        for (double r : CornerResidualsPx(Tc, w, h, *obs.left, L)) c += std::isfinite(r) ? r * r : 1e12;
+        for (double r : CornerResidualsPx(obs.T_right_left * Tc, w, h, *obs.right, R)) c += std::isfinite(r) ? r * r : 1e12;
         return c;
       };
+      const std::array<Eigen::Vector2d, 4> L0 = *est.left_corners;
+      auto cost = [&](const Transform& Tc) { return cost_for(Tc, L0, rc); };
       std::sort(inits.begin(), inits.end(), [&](const Transform& a, const Transform& b) { return cost(a) < cost(b); });
       T = inits.front();
+      double best = cost(T);
       if (refine_) {
-        double best = std::numeric_limits<double>::infinity();
+        best = std::numeric_limits<double>::infinity();
         for (size_t k = 0; k < inits.size(); ++k) {
-          const RefineResult rr = RefineStereo(obs, inits[k], *est.left_corners, &*est.right_corners, max_iterations_);
+          const RefineResult rr = RefineStereo(obs, inits[k], L0, &rc, max_iterations_);
           if (!rr.ok) continue;
           const double c = cost(rr.T_left_rect);
           if (c < best) best = c, T = rr.T_left_rect;
           if (std::sqrt(best / 8) < 1.0) break;  // RMS under 1 px: the global minimum
         }
-        if (!std::isfinite(best)) AddFlag(&est, "refinement_failed");
+        if (!std::isfinite(best)) AddFlag(&est, "refinement_failed"), best = cost(T);
+      }
+      // The other side assignment (width along the other pair of sides): one
+      // camera's shape can mistake a strongly foreshortened width for the height
+      // (140 x 100 at 60 degrees), both images together cannot. Seeded by the
+      // triangulated corners under that assignment; kept only if it fits better.
+      if (std::abs(w - h) > 1e-6) {
+        const std::array<Eigen::Vector2d, 4> L1 = Shift(L0, 1), R1 = Shift(rc, 1);
+        const auto model = RectangleCorners(w, h);
+        std::vector<Eigen::Vector3d> M(model.begin(), model.end()), P(4);
+        for (int i = 0; i < 4; ++i)
+          P[i] = TriangulateMidpoint(obs.left->Unproject(L1[i]), obs.right->Unproject(R1[i]), obs.T_right_left);
+        Transform T1 = FitRigid(M, P);
+        if (T1.linear().allFinite() && T1.translation().z() > 0) {
+          double c1 = cost_for(T1, L1, R1);
+          if (refine_) {
+            const RefineResult rr = RefineStereo(obs, T1, L1, &R1, max_iterations_);
+            if (rr.ok) T1 = rr.T_left_rect, c1 = cost_for(T1, L1, R1);
+          }
+          if (c1 < best) {
+            double margin = 0;
+            const Transform Tc = CanonicalRectanglePose(T1, w, h, obs.prior_T_cam_rect, &margin);
+            const Transform S = T1.inverse() * Tc;
+            est.left_corners = ReorderForSymmetry(L1, S, w, h);
+            est.right_corners = ReorderForSymmetry(R1, S, w, h);
+            symmetry_margin = margin;
+            if (c1 > best / 1.5) AddFlag(&est, "side_assignment_uncertain");
+            switched = true;
+            T = Tc;
+          } else if (best > c1 / 1.5) {
+            AddFlag(&est, "side_assignment_uncertain");
+          }
+        }
+      }
+      // Final step: the same fit on the sides' sub-pixel edge samples (the
+      // measurements the corners were made from): long, well-measured sides
+      // count for more than short foreshortened ones, and the corner errors'
+      // correlation (adjacent corners share a side) is no longer ignored.
+      if (refine_ && edges_) {
+        const RefineResult re = RefineStereoEdges(obs, T, max_iterations_);
+        // (kept unless its corner reprojection is clearly worse: a safety net
+        // against a wrong side association)
+        const auto& L = *est.left_corners;
+        const auto& R = *est.right_corners;
+        if (re.ok && std::sqrt(cost_for(re.T_left_rect, L, R) / 8) < std::sqrt(cost_for(T, L, R) / 8) + 0.5)
+          T = re.T_left_rect;
       }
     } else {
       AddFlag(&est, "monocular_fallback");
@@ -243,14 +306,15 @@ class ShapeConstraintStereo : public PoseEstimator {
       }
     }
     est.T_cam_rect = T;
-    if (std::abs(w - h) > 1e-6 && rl.side_assignment_ratio < 1.5) AddFlag(&est, "side_assignment_uncertain");
-    FinishEstimate(obs, cp_, rl.symmetry_margin_rad, &est);
+    if (!have_right && std::abs(w - h) > 1e-6 && rl.side_assignment_ratio < 1.5)
+      AddFlag(&est, "side_assignment_uncertain");
+    FinishEstimate(obs, cp_, switched ? symmetry_margin : rl.symmetry_margin_rad, &est);
     return est;
   }
 
  private:
   CommonEstimatorParams cp_;
-  bool fallback_, refine_;
+  bool fallback_, refine_, edges_;
   int max_iterations_;
 };
 
@@ -327,6 +391,8 @@ ParamSchema ShapeConstraintStereoSchema() {
   CommonEstimatorParams::AddTo(s);
   s.Bool("monocular_fallback", true, "with no right quadrilateral, answer from the left camera (flagged)")
       .Bool("refine", true, "refine the fused estimate on both images' corner reprojection (Ceres)")
+      .Bool("refine_edges", true,
+            "finally refine on the sides' sub-pixel edge samples (point-to-line) when the detector gave them")
       .Integer("max_iterations", 20, "Levenberg-Marquardt iterations of the refinement");
   return s;
 }

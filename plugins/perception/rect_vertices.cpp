@@ -77,9 +77,9 @@ class Hough {
       cosf_[t] = static_cast<float>(cos_[t]);
       sinf_[t] = static_cast<float>(sin_[t]);
     }
-    // Vote with at most ~240 evenly spread points: the peaks only seed the
-    // sides (refined below), and voting is the detector's main cost.
-    stride_ = std::max<size_t>(1, pts_.size() / 240);
+    // Vote with at most ~160 evenly spread points: the peaks only seed the
+    // sides (refined on all points below), and voting is the Hough's main cost.
+    stride_ = std::max<size_t>(1, pts_.size() / 160);
     for (size_t i = 0; i < pts_.size(); i += stride_) Vote(i, +1);
   }
 
@@ -87,10 +87,11 @@ class Hough {
   bool Next(int min_votes, Line* line, int* support) {
     // Max by a vectorisable reduction, then its first index (max_element's
     // branchy loop was the detector's hottest spot).
-    int top = 0;
-    for (const int v : acc_) top = std::max(top, v);
+    int16_t top16 = 0;
+    for (const int16_t v : acc_) top16 = std::max(top16, v);
+    const int top = top16;
     if (top < std::max(3, min_votes / static_cast<int>(stride_))) return false;
-    const int idx = static_cast<int>(std::find(acc_.begin(), acc_.end(), top) - acc_.begin());
+    const int idx = static_cast<int>(std::find(acc_.begin(), acc_.end(), top16) - acc_.begin());
     const int t = idx / nrho_, rb = idx % nrho_;
     Line l;
     l.n = {cos_[t], sin_[t]};
@@ -124,20 +125,21 @@ class Hough {
   void Vote(size_t i, int w) {
     const float qx = static_cast<float>(pts_[i].x() - c_.x()), qy = static_cast<float>(pts_[i].y() - c_.y());
     const float off = static_cast<float>(R_) + 0.5f;  // ρ + R + 0.5 > 0: truncation rounds
-    int* row = acc_.data();
-    for (int t = 0; t < kTheta; ++t, row += nrho_) row[static_cast<int>(qx * cosf_[t] + qy * sinf_[t] + off)] += w;
+    int16_t* row = acc_.data();
+    const int16_t w16 = static_cast<int16_t>(w);
+    for (int t = 0; t < kTheta; ++t, row += nrho_) row[static_cast<int>(qx * cosf_[t] + qy * sinf_[t] + off)] += w16;
   }
   const std::vector<Eigen::Vector2d>& pts_;
   Eigen::Vector2d c_;
   std::vector<bool> used_;
   int R_ = 0, nrho_ = 0;
-  std::vector<int> acc_;
+  std::vector<int16_t> acc_;  // ≤ ~320 votes a bin: 16 bits halve the peak scans' memory traffic
   size_t stride_ = 1;
   double cos_[kTheta], sin_[kTheta];
   float cosf_[kTheta], sinf_[kTheta];
 };
 
-float Bilinear(const cv::Mat& img, double x, double y, bool* ok) {
+inline float Bilinear(const cv::Mat& img, double x, double y, bool* ok) {
   const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
   if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) {
     *ok = false;
@@ -159,6 +161,7 @@ struct Params {
   double max_edge_rms_px = 0.8;
   double occlusion_px = 4;
   double min_side_px = 8;
+  double edge_window_px = 0;
 };
 
 class RectVertices : public FeatureDetector {
@@ -173,6 +176,7 @@ class RectVertices : public FeatureDetector {
     p_.max_edge_rms_px = p.GetDouble("max_edge_rms_px", p_.max_edge_rms_px);
     p_.occlusion_px = p.GetDouble("occlusion_px", p_.occlusion_px);
     p_.min_side_px = p.GetDouble("min_side_px", p_.min_side_px);
+    p_.edge_window_px = p.GetDouble("edge_window_px", p_.edge_window_px);
   }
 
   Features Detect(const Image& image, const CameraModel* camera) const override {
@@ -184,7 +188,9 @@ class RectVertices : public FeatureDetector {
     const cv::Mat bgr(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.data()));
     std::vector<std::string> reasons;
     int candidates = 0;
-    for (const cv::Rect& roi : CoarseRegions(bgr, p_.color, p_.step, p_.min_area_px, 2 * p_.step + 6)) {
+    const ImageRect vr = image.ValidRect();  // tracking window: scan only the valid region
+    for (const cv::Rect& roi : CoarseRegions(bgr, p_.color, p_.step, p_.min_area_px, 2 * p_.step + 6,
+                                             cv::Rect(vr.x, vr.y, vr.width, vr.height))) {
       for (const ColorBlob& c : FineComponents(bgr, roi, p_.color, p_.morph_px, p_.min_area_px)) {
         ++candidates;
         Blob b;
@@ -244,13 +250,18 @@ class RectVertices : public FeatureDetector {
     }
     const auto& contour = *std::max_element(contours.begin(), contours.end(),
                                             [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    // The boundary seeds the sides only (the sub-pixel fit below samples the
+    // image itself), so at most ~320 evenly spread boundary points are
+    // distortion-corrected and voted with: the lens model inversion per point
+    // and the Hough/subset passes over all points were a third of the detector.
     std::vector<Eigen::Vector2d> real, ideal;
     real.reserve(contour.size());
-    ideal.reserve(contour.size());
-    for (const cv::Point& p : contour) {
-      const Eigen::Vector2d r(p.x + c.bbox.x, p.y + c.bbox.y);
+    const size_t stride = std::max<size_t>(1, contour.size() / 320);
+    ideal.reserve(contour.size() / stride + 1);
+    for (size_t k = 0; k < contour.size(); ++k) {
+      const Eigen::Vector2d r(contour[k].x + c.bbox.x, contour[k].y + c.bbox.y);
       real.push_back(r);
-      ideal.push_back(ToIdeal(cam, r));
+      if (k % stride == 0) ideal.push_back(ToIdeal(cam, r));
     }
     const Eigen::Vector2d centre = ToIdeal(cam, {c.centroid.x, c.centroid.y});
 
@@ -332,6 +343,7 @@ class RectVertices : public FeatureDetector {
     const cv::Mat score = ColorScore(bgr(area), p_.color);
     const Eigen::Vector2d off(area.x, area.y);
     std::array<Line, 4> fitted;
+    std::array<std::vector<Eigen::Vector2d>, 4> fitted_points;
     double ss = 0;
     int nres = 0;
     for (int i = 0; i < 4; ++i) {
@@ -357,6 +369,12 @@ class RectVertices : public FeatureDetector {
         aq[j] = ToReal(cam, q);
         an[j] = (ToReal(cam, q + side.n) - aq[j]).normalized();
       }
+      struct Sample {
+        Eigen::Vector2d qr, nr;
+        double s = 0, A = 0, B = 0;
+      };
+      std::vector<Sample> samples;
+      samples.reserve(ns);
       for (int k = 0; k < ns; ++k) {
         const double f = (k + 0.5) / ns * (kAnchors - 1);
         const int j = std::min(static_cast<int>(f), kAnchors - 2);
@@ -364,28 +382,41 @@ class RectVertices : public FeatureDetector {
         const Eigen::Vector2d qr = (1 - w1) * aq[j] + w1 * aq[j + 1];
         const Eigen::Vector2d nr = ((1 - w1) * an[j] + w1 * an[j + 1]).normalized();
         // Profile across the side, s = −3 … +3 px in 0.25 px steps. The edge is
-        // where the "area" under the normalised profile puts it: for a blurred,
-        // pixel-integrated step this is unbiased whatever the edge's phase
-        // against the pixel grid (a gradient-peak locator is biased towards
-        // half-pixel positions on axis-aligned edges).
+        // where the "area" under the normalised profile puts it: for a
+        // pixel-integrated (anti-aliased) step this is unbiased whatever the
+        // edge's phase against the pixel grid (a gradient-peak locator is biased
+        // towards half-pixel positions on axis-aligned edges). The normalised
+        // samples are NOT clipped to [0, 1]: the window is centred on the Hough
+        // side, not on the edge, and clipping the plateau noise then shifts the
+        // sum — measured on simulator renders: a common inward corner offset of
+        // 0.005 px at σ = 2 and 0.02–0.04 px at σ = 8 grey levels, which the
+        // size-constrained fit turned into depth. Only gross outliers (texture,
+        // clutter) are limited. (Re-centring each profile's window on its own
+        // first estimate is no cure: a window placed by the noisy estimate is
+        // itself biased; the second stage below centres on the fitted SIDE.)
         constexpr int kS = 25;
         constexpr double kStep = 0.25;
         float prof[kS];
         bool ok = true;
-        for (int j = 0; j < kS && ok; ++j) {
-          const Eigen::Vector2d x = qr + (-3.0 + kStep * j) * nr - off;
-          prof[j] = Bilinear(score, x.x(), x.y(), &ok);
+        {
+          const Eigen::Vector2d x0 = qr - 3.0 * nr - off, dx = kStep * nr;
+          double x = x0.x(), y = x0.y();
+          for (int jj = 0; jj < kS && ok; ++jj, x += dx.x(), y += dx.y()) prof[jj] = Bilinear(score, x, y, &ok);
         }
         if (!ok) continue;
         const double A = (prof[0] + prof[1] + prof[2]) / 3.0;               // inside
         const double B = (prof[kS - 1] + prof[kS - 2] + prof[kS - 3]) / 3.0;  // outside
         const double contrast = A - B;
         if (contrast < 10) continue;
-        double sum = 0;
-        for (int j = 0; j < kS; ++j) sum += std::clamp((prof[j] - B) / contrast, 0.0, 1.0);
+        const float inv = static_cast<float>(1.0 / contrast), Bf = static_cast<float>(B);
+        float sum = 0;
+        for (int jj = 0; jj < kS; ++jj) sum += std::clamp((prof[jj] - Bf) * inv, -1.0f, 2.0f);
         const double s_edge = -3.0 + kStep * (sum - 0.5);
+        // (mapped exactly: interpolating the ideal point between the anchors
+        // misses the distorted side's sagitta, a 0.004 px outward bias)
         pts.push_back(ToIdeal(cam, qr + s_edge * nr));
         strength.push_back(contrast);
+        samples.push_back({qr, nr, s_edge, A, B});
       }
       if (pts.size() < 5) {
         *why = "too few edge points along a side";
@@ -394,31 +425,100 @@ class RectVertices : public FeatureDetector {
       std::vector<double> sorted = strength;
       std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
       const double med = sorted[sorted.size() / 2];
-      std::vector<Eigen::Vector2d> keep;
+      std::vector<int> keep;
       for (size_t k = 0; k < pts.size(); ++k)
-        if (strength[k] >= 0.4 * med && std::abs(side.Dist(pts[k])) < 2.5) keep.push_back(pts[k]);
-      if (keep.size() < 5) {
+        if (strength[k] >= 0.4 * med && std::abs(side.Dist(pts[k])) < 2.5) keep.push_back(static_cast<int>(k));
+      // Robust total-least-squares fit of pts[keep] (drops occluded stretches,
+      // clutter and the corners' rounding).
+      auto robust_fit = [&](const std::vector<Eigen::Vector2d>& P, std::vector<int>* K, Line* out) {
+        if (K->size() < 5) return false;
+        auto fit = [&](const std::vector<int>& idx) {
+          std::vector<Eigen::Vector2d> q;
+          q.reserve(idx.size());
+          for (int k : idx) q.push_back(P[k]);
+          return FitLine(q);
+        };
+        Line l = fit(*K);
+        for (int it = 0; it < 3; ++it) {
+          std::vector<double> r;
+          for (int k : *K) r.push_back(std::abs(l.Dist(P[k])));
+          std::vector<double> rs = r;
+          std::nth_element(rs.begin(), rs.begin() + rs.size() / 2, rs.end());
+          const double thr = std::max(0.35, 3 * 1.4826 * rs[rs.size() / 2]);
+          std::vector<int> next;
+          for (size_t m = 0; m < K->size(); ++m)
+            if (r[m] <= thr) next.push_back((*K)[m]);
+          if (next.size() < 5 || next.size() == K->size()) break;
+          K->swap(next);
+          l = fit(*K);
+        }
+        *out = l;
+        return true;
+      };
+      Line l;
+      if (!robust_fit(pts, &keep, &l)) {
         *why = "too few edge points along a side";
         return false;
       }
-      Line l = FitLine(keep);
-      for (int it = 0; it < 3; ++it) {
-        std::vector<double> r;
-        for (const auto& p : keep) r.push_back(std::abs(l.Dist(p)));
-        std::vector<double> rs = r;
-        std::nth_element(rs.begin(), rs.begin() + rs.size() / 2, rs.end());
-        const double thr = std::max(0.35, 3 * 1.4826 * rs[rs.size() / 2]);
-        std::vector<Eigen::Vector2d> next;
-        for (size_t k = 0; k < keep.size(); ++k)
-          if (r[k] <= thr) next.push_back(keep[k]);
-        if (next.size() < 5 || next.size() == keep.size()) break;
-        keep.swap(next);
-        l = FitLine(keep);
+      // Second stage: each profile again, in a narrow window (±edge_window_px)
+      // centred on the FITTED side (whose position hardly depends on any one
+      // profile's noise, so the window placement does not bias), normalised by
+      // the side's median inside level and a local median outside level. The
+      // wide first window sums the noise of ~6 px of plateau per profile; this
+      // one ~3 px. OFF by default: on the benchmark's simulator renders it
+      // lowers the corner noise by ~25 % (and the stereo pose errors by 10–20 %)
+      // but shows a small inward bias (−0.009 px at σ = 8, −0.001 px at σ = 2,
+      // none without noise) whose source is not found yet; the one-pass
+      // estimate is unbiased to ±0.002 px.
+      if (p_.edge_window_px > 0) {
+        const double h = p_.edge_window_px;
+        const int n2 = static_cast<int>(std::lround(2 * h / 0.25)) + 1;
+        const double h2 = 0.25 * (n2 - 1) / 2;
+        std::vector<double> As;
+        for (int k : keep) As.push_back(samples[k].A);
+        std::nth_element(As.begin(), As.begin() + As.size() / 2, As.end());
+        const double A_side = As[As.size() / 2];
+        std::vector<Eigen::Vector2d> pts2(pts.size());
+        std::vector<int> keep2;
+        for (size_t m = 0; m < keep.size(); ++m) {
+          const Sample& sm = samples[keep[m]];
+          double Bn[7];
+          int nb = 0;
+          for (int o = -3; o <= 3; ++o) {
+            const int mm = static_cast<int>(m) + o;
+            if (mm >= 0 && mm < static_cast<int>(keep.size())) Bn[nb++] = samples[keep[mm]].B;
+          }
+          std::nth_element(Bn, Bn + nb / 2, Bn + nb);
+          const double B = Bn[nb / 2], contrast = A_side - B;
+          if (contrast < 10) continue;
+          // The side's position along this profile (ideal and real offsets
+          // agree to the lens's local scale, ~1 % — of a residual of ~0.1 px).
+          const double c = sm.s - l.Dist(pts[keep[m]]);
+          bool ok = true;
+          double sum = 0;
+          for (int jj = 0; jj < n2 && ok; ++jj) {
+            const Eigen::Vector2d x = sm.qr + (c - h2 + 0.25 * jj) * sm.nr - off;
+            const double v = Bilinear(score, x.x(), x.y(), &ok);
+            sum += std::clamp((v - B) / contrast, -1.0, 2.0);
+          }
+          if (!ok) continue;
+          const double s2 = c - h2 - 0.125 + 0.25 * sum;
+          pts2[keep[m]] = ToIdeal(cam, sm.qr + s2 * sm.nr);
+          keep2.push_back(keep[m]);
+        }
+        Line l2;
+        if (robust_fit(pts2, &keep2, &l2)) {
+          l = l2;
+          pts.swap(pts2);
+          keep.swap(keep2);
+        }
       }
       if (l.n.dot(side.n) < 0) l.n = -l.n, l.d = -l.d;
-      for (const auto& p : keep) ss += l.Dist(p) * l.Dist(p);
+      for (int k : keep) ss += l.Dist(pts[k]) * l.Dist(pts[k]);
       nres += static_cast<int>(keep.size());
       fitted[i] = l;
+      fitted_points[i].clear();
+      for (int k : keep) fitted_points[i].push_back(pts[k]);
     }
     quad->edge_rms_px = std::sqrt(ss / std::max(1, nres));
     if (quad->edge_rms_px > p_.max_edge_rms_px) {
@@ -467,6 +567,18 @@ class RectVertices : public FeatureDetector {
       quad->corners[i] = rc[(i + s0) % 4];
       quad->ideal_corners[i] = ic[(i + s0) % 4];
     }
+    // Side j (corner j → j+1) is the fitted line through both of its corners.
+    for (int j = 0; j < 4; ++j) {
+      const Eigen::Vector2d& p0 = quad->ideal_corners[j];
+      const Eigen::Vector2d& p1 = quad->ideal_corners[(j + 1) % 4];
+      int bi = 0;
+      double bd = 1e300;
+      for (int i = 0; i < 4; ++i) {
+        const double d = std::abs(fitted[i].Dist(p0)) + std::abs(fitted[i].Dist(p1));
+        if (d < bd) bd = d, bi = i;
+      }
+      quad->side_points[j] = fitted_points[bi];
+    }
     quad->occluded_corner = hidden == 1;
     quad->occluded_index = hidden == 1 ? (hidden_index - s0 + 4) % 4 : -1;
     quad->area_px = qa;
@@ -489,7 +601,10 @@ ParamSchema RectVerticesSchema() {
       .Number("min_boundary_fraction", 0.6, "share of the blob boundary that must lie on the four sides")
       .Number("max_edge_rms_px", 0.8, "largest RMS of the sub-pixel side fits (px)")
       .Number("occlusion_px", 4, "a corner farther than this from the blob boundary is 'occluded' (px)")
-      .Number("min_side_px", 8, "shortest side accepted (px)");
+      .Number("min_side_px", 8, "shortest side accepted (px)")
+      .Number("edge_window_px", 0,
+              "half-width (px) of an optional second, side-centred edge profile: less noise, slight "
+              "inward bias under noise (see rect_vertices.cpp); 0 = one wide pass only");
   return s;
 }
 

@@ -7,6 +7,8 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include <Eigen/Eigenvalues>
+
 #include "components.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/perception/rectangle_pose.h"
@@ -61,7 +63,163 @@ class CornerCost : public ceres::SizedCostFunction<2, 3, 3> {
   const Transform* T_;
 };
 
+// One side of the model against one image side's edge samples, in ideal pixels.
+// The samples enter through their sufficient statistics: for a line n·x = d,
+// Σ (n·p_k − d)² = N (n·c − d)² + nᵀ S n (c the mean, S the scatter matrix),
+// written as three residuals: √N (n·c − d) and √λ_i (n·e_i) (S = Σ λ_i e_i e_iᵀ).
+struct EdgeCost {
+  EdgeCost(const Eigen::Vector3d& Xa, const Eigen::Vector3d& Xb, const Eigen::Vector4d& k,
+           const Transform* T_cam_left, double sqrt_n, const Eigen::Vector2d& c, const Eigen::Vector2d& g1,
+           const Eigen::Vector2d& g2)
+      : Xa_(Xa), Xb_(Xb), k_(k), sqrt_n_(sqrt_n), c_(c), g1_(g1), g2_(g2) {
+    if (T_cam_left) {
+      right_ = true;
+      R_ = T_cam_left->linear();
+      t_ = T_cam_left->translation();
+    }
+  }
+
+  template <typename T>
+  void Ideal(const T* w, const T* t, const Eigen::Vector3d& X, T* u) const {
+    const T Xt[3] = {T(X.x()), T(X.y()), T(X.z())};
+    T p[3];
+    ceres::AngleAxisRotatePoint(w, Xt, p);
+    for (int i = 0; i < 3; ++i) p[i] += t[i];
+    if (right_) {
+      T q[3];
+      for (int i = 0; i < 3; ++i) q[i] = R_(i, 0) * p[0] + R_(i, 1) * p[1] + R_(i, 2) * p[2] + t_(i);
+      for (int i = 0; i < 3; ++i) p[i] = q[i];
+    }
+    u[0] = k_[0] * p[0] / p[2] + k_[2];
+    u[1] = k_[1] * p[1] / p[2] + k_[3];
+  }
+
+  template <typename T>
+  bool operator()(const T* w, const T* t, T* r) const {
+    T a[2], b[2];
+    Ideal(w, t, Xa_, a);
+    Ideal(w, t, Xb_, b);
+    const T dx = b[0] - a[0], dy = b[1] - a[1];
+    const T len = ceres::sqrt(dx * dx + dy * dy);
+    const T nx = -dy / len, ny = dx / len;
+    const T d = nx * a[0] + ny * a[1];
+    r[0] = T(sqrt_n_) * (nx * c_.x() + ny * c_.y() - d);
+    r[1] = nx * g1_.x() + ny * g1_.y();
+    r[2] = nx * g2_.x() + ny * g2_.y();
+    return true;
+  }
+
+  Eigen::Vector3d Xa_, Xb_;
+  Eigen::Vector4d k_;
+  bool right_ = false;
+  Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t_ = Eigen::Vector3d::Zero();
+  double sqrt_n_;
+  Eigen::Vector2d c_, g1_, g2_;
+};
+
+struct SideStats {
+  double n = 0;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero(), g1 = Eigen::Vector2d::Zero(), g2 = Eigen::Vector2d::Zero();
+};
+
+SideStats Stats(const std::vector<Eigen::Vector2d>& pts) {
+  SideStats s;
+  s.n = static_cast<double>(pts.size());
+  for (const auto& p : pts) s.c += p / s.n;
+  Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+  for (const auto& p : pts) S += (p - s.c) * (p - s.c).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(S);
+  s.g1 = std::sqrt(std::max(0.0, eig.eigenvalues()(0))) * eig.eigenvectors().col(0);
+  s.g2 = std::sqrt(std::max(0.0, eig.eigenvalues()(1))) * eig.eigenvectors().col(1);
+  return s;
+}
+
+// For each model side k (corner k → k+1), the quad side whose samples lie on
+// its projection under T (ideal px); false unless a one-to-one match is clear.
+bool Associate(const Quad& q, const CameraModel& cam, const Transform& T_cam_rect, double w, double h,
+               std::array<int, 4>* match) {
+  const auto model = RectangleCorners(w, h);
+  const Eigen::Vector4d k = cam.intrinsics();
+  std::array<Eigen::Vector2d, 4> u;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d p = T_cam_rect * model[i];
+    if (p.z() <= 0) return false;
+    u[i] = {k[0] * p.x() / p.z() + k[2], k[1] * p.y() / p.z() + k[3]};
+  }
+  std::array<bool, 4> used{};
+  for (int m = 0; m < 4; ++m) {
+    const Eigen::Vector2d a = u[m], b = u[(m + 1) % 4];
+    const Eigen::Vector2d mid = 0.5 * (a + b);
+    int best = -1;
+    double bd = 1e300;
+    for (int j = 0; j < 4; ++j) {
+      if (q.side_points[j].size() < 3) return false;
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      for (const auto& p : q.side_points[j]) c += p;
+      c /= static_cast<double>(q.side_points[j].size());
+      const double d = (c - mid).norm();
+      if (d < bd) bd = d, best = j;
+    }
+    if (used[best] || bd > 0.25 * (b - a).norm() + 3) return false;
+    used[best] = true;
+    (*match)[m] = best;
+  }
+  return true;
+}
+
 }  // namespace
+
+RefineResult RefineStereoEdges(const RectangleObservation& obs, const Transform& T_init, int max_iterations) {
+  RefineResult out;
+  if (!obs.left || !obs.right || !obs.left_quad || !obs.right_quad) {
+    out.message = "edge refinement needs both quads";
+    return out;
+  }
+  const double w = obs.width_mm, h = obs.height_mm;
+  std::array<int, 4> ml, mr;
+  if (!Associate(*obs.left_quad, *obs.left, T_init, w, h, &ml) ||
+      !Associate(*obs.right_quad, *obs.right, obs.T_right_left * T_init, w, h, &mr)) {
+    out.message = "edge samples do not match the model's sides";
+    return out;
+  }
+  const Eigen::Vector3d w0 = AxisAngleFromRotation(T_init.linear());
+  double wv[3] = {w0.x(), w0.y(), w0.z()};
+  double t[3] = {T_init.translation().x(), T_init.translation().y(), T_init.translation().z()};
+  ceres::Problem problem;
+  const auto model = RectangleCorners(w, h);
+  for (int m = 0; m < 4; ++m) {
+    const Eigen::Vector3d& Xa = model[m];
+    const Eigen::Vector3d& Xb = model[(m + 1) % 4];
+    const SideStats sl = Stats(obs.left_quad->side_points[ml[m]]);
+    const SideStats sr = Stats(obs.right_quad->side_points[mr[m]]);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<EdgeCost, 3, 3, 3>(new EdgeCost(
+                                 Xa, Xb, obs.left->intrinsics(), nullptr, std::sqrt(sl.n), sl.c, sl.g1, sl.g2)),
+                             nullptr, wv, t);
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<EdgeCost, 3, 3, 3>(new EdgeCost(
+            Xa, Xb, obs.right->intrinsics(), &obs.T_right_left, std::sqrt(sr.n), sr.c, sr.g1, sr.g2)),
+        nullptr, wv, t);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = max_iterations;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-12;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  out.iterations = static_cast<int>(summary.iterations.size());
+  if (!summary.IsSolutionUsable()) {
+    out.message = summary.message;
+    return out;
+  }
+  out.T_left_rect = MakeTransform(RotationFromAxisAngle({wv[0], wv[1], wv[2]}), {t[0], t[1], t[2]});
+  out.ok = true;
+  return out;
+}
 
 RefineResult RefineStereo(const RectangleObservation& obs, const Transform& T_init,
                           const std::array<Eigen::Vector2d, 4>& left,

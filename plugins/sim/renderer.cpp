@@ -11,6 +11,8 @@
 #include <ctime>
 #include <limits>
 #include <random>
+#include <atomic>
+#include <mutex>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -37,6 +39,7 @@ struct Prep {
   float ex_o, ey_o, ez_o;  // axis · origin
   float hx, hy, r, len;
   float bounds[4];         // normalised xmin, xmax, ymin, ymax
+  float zmin = 0;          // lower bound of the depth of any of its points (camera z, mm)
   // Footprint's convex hull as half-planes n·q <= d (n_edges = 0: bounds only).
   static constexpr int kMaxEdges = 24;
   int n_edges = 0;
@@ -238,18 +241,24 @@ std::vector<Prep> PrepareScene(const Scene& scene, const Transform& T_world_cam)
     p.r = static_cast<float>(s.radius);
     p.len = static_cast<float>(s.length);
     foot.clear();
+    double zmin = std::numeric_limits<double>::infinity();
+    auto zmin_of = [&](const Eigen::Vector3d* q, int n) {
+      for (int k = 0; k < n; ++k) zmin = std::min(zmin, q[k].z());
+    };
     auto P = [&](double x, double y, double z) { return Eigen::Vector3d(T_cam_shape * Eigen::Vector3d(x, y, z)); };
     switch (s.kind) {
       case ShapeKind::kRect: {
         const Eigen::Vector3d q[4] = {P(-s.half_x, -s.half_y, 0), P(s.half_x, -s.half_y, 0),
                                       P(s.half_x, s.half_y, 0), P(-s.half_x, s.half_y, 0)};
         ClipProject(q, 4, foot);
+        zmin_of(q, 4);
         break;
       }
       case ShapeKind::kDisc: {
         Eigen::Vector3d q[8];
         for (int k = 0; k < 8; ++k) q[k] = P(s.radius * oct[k].x(), s.radius * oct[k].y(), 0);
         ClipProject(q, 8, foot);
+        zmin_of(q, 8);
         break;
       }
       case ShapeKind::kCylinder: {
@@ -260,6 +269,8 @@ std::vector<Prep> PrepareScene(const Scene& scene, const Transform& T_world_cam)
           hi[k] = P(s.radius * oct[k].x(), s.radius * oct[k].y(), s.length);
         }
         ClipProject(lo, 8, foot);
+        zmin_of(lo, 8);
+        zmin_of(hi, 8);
         ClipProject(hi, 8, foot);
         for (int k = 0; k < 8; ++k) {
           const Eigen::Vector3d q[4] = {lo[k], lo[(k + 1) % 8], hi[(k + 1) % 8], hi[k]};
@@ -277,11 +288,13 @@ std::vector<Prep> PrepareScene(const Scene& scene, const Transform& T_world_cam)
             {P(-rr, rr, -rr), P(rr, rr, -rr), P(rr, rr, rr), P(-rr, rr, rr)},
             {P(-rr, -rr, -rr), P(-rr, rr, -rr), P(-rr, rr, rr), P(-rr, -rr, rr)},
             {P(rr, -rr, -rr), P(rr, rr, -rr), P(rr, rr, rr), P(rr, -rr, rr)}};
-        for (const auto& f : faces) ClipProject(f, 4, foot);
+        for (const auto& f : faces) ClipProject(f, 4, foot), zmin_of(f, 4);
         break;
       }
     }
     if (!SetFootprint(foot, p)) continue;
+    // Vertices of a convex solid containing the primitive: no point is nearer.
+    p.zmin = static_cast<float>(zmin - 1e-3 - 1e-6 * std::fabs(zmin));
     out.push_back(p);
   }
   return out;
@@ -459,9 +472,67 @@ inline void HitPlanarSamples(const Prep& q, int c, const float* __restrict xs, c
   }
 }
 
-// One noiseless linear-light render (RGB floats, 0..1 nominal) into `rgb`.
+// Per-thread scratch buffers, reused between frames (no allocations, no page
+// faults per frame), reached through one thread-local lookup per frame.
+struct Scratch {
+  std::vector<int> region;
+  std::vector<std::vector<int>> tile_cands;
+  std::vector<uint8_t> tile_uniform;
+  std::vector<float> noise_lut, noise_lut_aa;
+  std::vector<uint8_t> edge;  // all 0 between frames (cleared through edge_list)
+  std::vector<uint32_t> edge_list;
+  std::vector<float> depth;
+  std::vector<int> who;
+  std::vector<float> rgb, blur_one;
+};
+
+Scratch& ThreadScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
+// Tile-level occlusion: a rect or disc that every ray of the tile (normalised
+// box tb: the four corner rays hit it, and it is convex) meets no deeper than
+// zc hides every candidate whose nearest possible point is deeper than zc. Those
+// can never be the nearest hit (nor tie with it) at any ray or sub-sample of the
+// tile, so dropping them changes no pixel.
+void CullOccluded(const std::vector<Prep>& preps, const float* tb, std::vector<int>& cand) {
+  float zocc = kInf;
+  for (int c : cand) {
+    const Prep& p = preps[c];
+    if (p.kind != ShapeKind::kRect && p.kind != ShapeKind::kDisc) continue;
+    float zc = 0;
+    for (int k = 0; k < 4 && zc < kInf; ++k) {
+      const float x = tb[k & 1], y = tb[2 + (k >> 1)];
+      zc = std::max(zc, p.kind == ShapeKind::kRect ? HitRect(p, x, y) : HitDisc(p, x, y));
+    }
+    zocc = std::min(zocc, zc);
+  }
+  if (!(zocc < kInf)) return;
+  // Margin for float rounding of the per-ray depths (1/t is affine over the box).
+  const float lim = zocc * 1.001f + 0.5f;
+  size_t k = 0;
+  for (int c : cand) {
+    const Prep& p = preps[c];
+    float zlo = p.zmin;
+    if (p.kind == ShapeKind::kRect || p.kind == ShapeKind::kDisc) {
+      // The plane's depth over the box: 1/t = (ez·(x, y, 1)) / ez_o is affine,
+      // so its largest corner value bounds the nearest hit (none if <= 0).
+      float inv = -kInf;
+      for (int q = 0; q < 4; ++q) inv = std::max(inv, Dot3(p.ez, tb[q & 1], tb[2 + (q >> 1)]) / p.ez_o);
+      zlo = inv > 0 ? std::max(zlo, (1.f / inv) * 0.999f - 0.5f) : kInf;
+    }
+    if (!(zlo > lim)) cand[k++] = c;
+  }
+  cand.resize(k);
+}
+
+// One noiseless linear-light render (RGB floats, 0..1 nominal) into `rgb`, of
+// the pixels in `R` only (a tracking window; the whole image for a full frame).
+// Pixels of `rgb` outside R are left as they were.
 void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_world_cam,
-                  const RenderOptions& opt, std::vector<float>& rgb) {
+                  const RenderOptions& opt, std::vector<float>& rgb, const ImageRect& R) {
+  Scratch& scratch = ThreadScratch();
   const int W = table.width, H = table.height;
   static const bool stats = std::getenv("VGRASP_SIM_RENDER_STATS") != nullptr;
   double t_vis = 0, t_shade = 0;
@@ -477,20 +548,26 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
       (T_world_cam.linear().transpose() * scene.light.direction_to_light_in_world).normalized();
   const float light_cam[3] = {static_cast<float>(l_cam.x()), static_cast<float>(l_cam.y()),
                               static_cast<float>(l_cam.z())};
-  // Every pixel is written below, so buffers are only resized (scratch reused per thread).
-  rgb.resize(static_cast<size_t>(W) * H * 3);
-  thread_local std::vector<int> region;
-  region.resize(static_cast<size_t>(W) * H);
+  // Every pixel of R is written below, so buffers only grow (scratch reused per
+  // thread; cameras of different sizes share it without clearing).
+  if (rgb.size() < static_cast<size_t>(W) * H * 3) rgb.resize(static_cast<size_t>(W) * H * 3);
+  std::vector<int>& region = scratch.region;
+  if (region.size() < static_cast<size_t>(W) * H) region.resize(static_cast<size_t>(W) * H);
   const size_t n_tiles = static_cast<size_t>(table.tiles_x) * table.tiles_y;
   // Candidate lists per tile; reused between frames (no allocations per frame).
-  thread_local std::vector<std::vector<int>> tile_cands_buf;
-  if (tile_cands_buf.size() < n_tiles) tile_cands_buf.resize(n_tiles);
-  for (size_t i = 0; i < n_tiles; ++i) tile_cands_buf[i].clear();
-  auto& tile_cands = tile_cands_buf;
-  thread_local std::vector<uint8_t> tile_uniform;  // every pixel of the tile in one region
+  std::vector<std::vector<int>>& tile_cands = scratch.tile_cands;
+  if (tile_cands.size() < n_tiles) tile_cands.resize(n_tiles);
+  for (size_t i = 0; i < n_tiles; ++i) tile_cands[i].clear();
+  std::vector<uint8_t>& tile_uniform = scratch.tile_uniform;  // every pixel of the tile in one region
   tile_uniform.assign(n_tiles, 0);
-  std::vector<float> depth(RayTable::kTile * RayTable::kTile);
-  std::vector<int> who(RayTable::kTile * RayTable::kTile);
+  std::vector<float>& depth = scratch.depth;
+  std::vector<int>& who = scratch.who;
+  depth.resize(RayTable::kTile * RayTable::kTile);
+  who.resize(RayTable::kTile * RayTable::kTile);
+  // Tiles that meet R; each tile's pixel range is clipped to R.
+  const int tx0 = R.x / RayTable::kTile, tx1 = (R.x2() - 1) / RayTable::kTile;
+  const int ty0 = R.y / RayTable::kTile, ty1 = (R.y2() - 1) / RayTable::kTile;
+  table.PrepareCentres(tx0, ty0, tx1, ty1);  // lazy tables: the rays of these tiles
   const uint8_t* noise_tex = NoiseTexture().data();
   // Planar primitives have one normal: their Lambert factor is per primitive.
   std::vector<float> flat_shade(preps.size(), 0.f);
@@ -521,7 +598,7 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
   }
 
   // Noise-textured planes: colour per texel value, built on first use this frame.
-  thread_local std::vector<float> noise_lut;
+  std::vector<float>& noise_lut = scratch.noise_lut;
   noise_lut.resize(preps.size() * 256 * 3);
   std::vector<uint8_t> lut_ready(preps.size(), 0);
   auto NoiseLut = [&](int c) {
@@ -540,15 +617,17 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
     return lut;
   };
 
-  for (int ty = 0; ty < table.tiles_y; ++ty) {
-    for (int tx = 0; tx < table.tiles_x; ++tx) {
+  for (int ty = ty0; ty <= ty1; ++ty) {
+    for (int tx = tx0; tx <= tx1; ++tx) {
       const int tile = ty * table.tiles_x + tx;
       const float* tb = &table.tile_bounds[tile * 4];
       std::vector<int>& cand = tile_cands[tile];
       for (size_t i = 0; i < preps.size(); ++i)
         if (Overlaps(preps[i], tb)) cand.push_back(static_cast<int>(i));
-      const int u0 = tx * RayTable::kTile, v0 = ty * RayTable::kTile;
-      const int u1 = std::min(W, u0 + RayTable::kTile), v1 = std::min(H, v0 + RayTable::kTile);
+      if (cand.size() > 2) CullOccluded(preps, tb, cand);
+      const int u0 = std::max(R.x, tx * RayTable::kTile), v0 = std::max(R.y, ty * RayTable::kTile);
+      const int u1 = std::min({W, tx * RayTable::kTile + RayTable::kTile, R.x2()});
+      const int v1 = std::min({H, ty * RayTable::kTile + RayTable::kTile, R.y2()});
       const int tw = u1 - u0;
       const auto t_b = stats ? now() : decltype(now())();
       // Visibility: nearest primitive per pixel centre, one primitive at a time
@@ -787,23 +866,28 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
 
   // Edge pixels: region differs from the right or lower neighbour; both get
   // re-rendered with the sub-samples (box filter over the pixel).
-  thread_local std::vector<uint8_t> edge;
-  thread_local std::vector<uint32_t> edge_list;
-  edge.assign(static_cast<size_t>(W) * H, 0);
+  // Only pairs inside R are compared (outside it `region` holds older frames).
+  std::vector<uint8_t>& edge = scratch.edge;
+  std::vector<uint32_t>& edge_list = scratch.edge_list;
+  if (edge.size() < static_cast<size_t>(W) * H) edge.resize(static_cast<size_t>(W) * H, 0);
   edge_list.clear();
+  uint8_t* __restrict edge_p = edge.data();
+  const int* __restrict region_p = region.data();
+  const int ru1 = R.x2(), rv1 = R.y2();
   auto mark = [&](size_t p) {
-    if (!edge[p]) edge[p] = 1, edge_list.push_back(static_cast<uint32_t>(p));
+    if (!edge_p[p]) edge_p[p] = 1, edge_list.push_back(static_cast<uint32_t>(p));
   };
   auto check = [&](int u, int v) {
     const size_t p = static_cast<size_t>(v) * W + u;
-    if (u + 1 < W && region[p] != region[p + 1]) mark(p), mark(p + 1);
-    if (v + 1 < H && region[p] != region[p + W]) mark(p), mark(p + W);
-    if (u + 1 < W && v + 1 < H && region[p] != region[p + W + 1]) mark(p), mark(p + W + 1);
+    if (u + 1 < ru1 && region_p[p] != region_p[p + 1]) mark(p), mark(p + 1);
+    if (v + 1 < rv1 && region_p[p] != region_p[p + W]) mark(p), mark(p + W);
+    if (u + 1 < ru1 && v + 1 < rv1 && region_p[p] != region_p[p + W + 1]) mark(p), mark(p + W + 1);
   };
-  for (int ty = 0; ty < table.tiles_y; ++ty) {
-    for (int tx = 0; tx < table.tiles_x; ++tx) {
-      const int u0 = tx * RayTable::kTile, v0 = ty * RayTable::kTile;
-      const int u1 = std::min(W, u0 + RayTable::kTile), v1 = std::min(H, v0 + RayTable::kTile);
+  for (int ty = ty0; ty <= ty1; ++ty) {
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      const int u0 = std::max(R.x, tx * RayTable::kTile), v0 = std::max(R.y, ty * RayTable::kTile);
+      const int u1 = std::min({W, tx * RayTable::kTile + RayTable::kTile, R.x2()});
+      const int v1 = std::min({H, ty * RayTable::kTile + RayTable::kTile, R.y2()});
       if (tile_uniform[ty * table.tiles_x + tx]) {
         // Inside a one-region tile no pair differs: only pairs reaching into
         // the next tiles (last column, last row) need a look.
@@ -819,7 +903,7 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
   const float inv = 1.f / S;
   // Noise-textured planes in Shade()'s arithmetic: albedo * mod * shade + emission
   // per texel value (the sub-sample path must match Shade() exactly).
-  thread_local std::vector<float> noise_lut_aa;
+  std::vector<float>& noise_lut_aa = scratch.noise_lut_aa;
   noise_lut_aa.resize(preps.size() * 256 * 3);
   std::fill(lut_ready.begin(), lut_ready.end(), 0);
   auto NoiseLutAA = [&](int c) {
@@ -837,6 +921,15 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
     return lut;
   };
   VGRASP_CHECK(S <= 16);  // RayTable::Build allows 1, 4, 8, 16
+  if (table.lazy()) {
+    // Lazy tables: the sub-sample rays of the tiles with edge pixels.
+    int last = -1;
+    for (const uint32_t pix : edge_list) {
+      const int v = static_cast<int>(pix / W), u = static_cast<int>(pix % W);
+      const int tile = (v / RayTable::kTile) * table.tiles_x + u / RayTable::kTile;
+      if (tile != last) table.PrepareSamples(tile), last = tile;
+    }
+  }
   float sd[16];
   int sw[16];
   for (const uint32_t pix : edge_list) {
@@ -908,11 +1001,10 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
     rgb[p * 3 + 1] = acc[1] * inv;
     rgb[p * 3 + 2] = acc[0] * inv;
   }
+  for (const uint32_t pix : edge_list) edge_p[pix] = 0;  // all 0 again for the next frame
   if (stats) {
-    size_t edges = 0;
-    for (uint8_t e : edge) edges += e;
     std::fprintf(stderr, "render: anti-aliasing %.2f ms for %zu edge pixels\n",
-                 (now() - t_tiles).count(), edges);
+                 (now() - t_tiles).count(), edge_list.size());
   }
 }
 
@@ -920,7 +1012,26 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
 
 // ---------------------------------------------------------------- ray table
 
-RayTable RayTable::Build(const CameraModel& camera, int samples) {
+namespace {
+
+// A camera ray through pixel (u, v) as (x/z, y/z); a pixel the model cannot
+// unproject looks at nothing (background).
+inline void PixelRay(const CameraModel& camera, double u, double v, float* x, float* y) {
+  const Eigen::Vector3d r = camera.Unproject({u, v});
+  const bool ok = std::isfinite(r.x()) && std::isfinite(r.y()) && std::fabs(r.z() - 1) < 1e-6;
+  *x = ok ? static_cast<float>(r.x()) : 1e6f;
+  *y = ok ? static_cast<float>(r.y()) : 1e6f;
+}
+
+}  // namespace
+
+struct RayTable::Lazy {
+  std::unique_ptr<CameraModel> camera;
+  std::mutex mutex;
+  std::unique_ptr<std::atomic<uint8_t>[]> centres_ready, samples_ready;
+};
+
+RayTable RayTable::Layout(const CameraModel& camera, int samples) {
   if (samples != 1 && samples != 4 && samples != 8 && samples != 16)
     throw Error(ExitCode::kConfig, "antialias samples must be 1, 4, 8 or 16 (got " +
                                        std::to_string(samples) + ")");
@@ -944,107 +1055,223 @@ RayTable RayTable::Build(const CameraModel& camera, int samples) {
   }
   t.sx.resize(n * samples);
   t.sy.resize(n * samples);
-  auto ray = [&](double u, double v, float* x, float* y) {
-    const Eigen::Vector3d r = camera.Unproject({u, v});
-    const bool ok = std::isfinite(r.x()) && std::isfinite(r.y()) && std::fabs(r.z() - 1) < 1e-6;
-    // A pixel the model cannot unproject looks at nothing (background).
-    *x = ok ? static_cast<float>(r.x()) : 1e6f;
-    *y = ok ? static_cast<float>(r.y()) : 1e6f;
-  };
-  for (int v = 0; v < t.height; ++v) {
-    for (int u = 0; u < t.width; ++u) {
-      const size_t p = static_cast<size_t>(v) * t.width + u;
-      ray(u, v, &t.cx[p], &t.cy[p]);
-      for (int k = 0; k < samples; ++k)
-        ray(u + t.sub_offsets[2 * k], v + t.sub_offsets[2 * k + 1], &t.sx[p * samples + k],
-            &t.sy[p * samples + k]);
-    }
-  }
   t.tiles_x = (t.width + kTile - 1) / kTile;
   t.tiles_y = (t.height + kTile - 1) / kTile;
   t.tile_bounds.assign(static_cast<size_t>(t.tiles_x) * t.tiles_y * 4, 0.f);
-  for (int ty = 0; ty < t.tiles_y; ++ty) {
-    for (int tx = 0; tx < t.tiles_x; ++tx) {
-      float b[4] = {kInf, -kInf, kInf, -kInf};
-      auto grow = [&](float x, float y) {
-        b[0] = std::min(b[0], x), b[1] = std::max(b[1], x);
-        b[2] = std::min(b[2], y), b[3] = std::max(b[3], y);
-      };
-      for (int v = ty * kTile; v < std::min(t.height, (ty + 1) * kTile); ++v)
-        for (int u = tx * kTile; u < std::min(t.width, (tx + 1) * kTile); ++u) {
-          const size_t p = static_cast<size_t>(v) * t.width + u;
-          grow(t.cx[p], t.cy[p]);
-          for (int k = 0; k < samples; ++k) grow(t.sx[p * samples + k], t.sy[p * samples + k]);
-        }
-      std::copy(b, b + 4, &t.tile_bounds[(ty * t.tiles_x + tx) * 4]);
+  return t;
+}
+
+// Writes through const: a lazy table is shared as const, its rays are filled in
+// on first use under Lazy::mutex (the element storage is not a const object).
+void RayTable::ComputeCentres(const CameraModel& camera, int tile, bool exact_bounds) const {
+  const int tx = tile % tiles_x, ty = tile / tiles_x;
+  float* ccx = const_cast<float*>(cx.data());
+  float* ccy = const_cast<float*>(cy.data());
+  float b[4] = {kInf, -kInf, kInf, -kInf};
+  auto grow = [&](float x, float y) {
+    b[0] = std::min(b[0], x), b[1] = std::max(b[1], x);
+    b[2] = std::min(b[2], y), b[3] = std::max(b[3], y);
+  };
+  const int u0 = tx * kTile, v0 = ty * kTile;
+  const int u1 = std::min(width, u0 + kTile), v1 = std::min(height, v0 + kTile);
+  float spacing = 0;  // largest ray step between neighbouring pixel centres
+  for (int v = v0; v < v1; ++v)
+    for (int u = u0; u < u1; ++u) {
+      const size_t p = static_cast<size_t>(v) * width + u;
+      PixelRay(camera, u, v, &ccx[p], &ccy[p]);
+      grow(ccx[p], ccy[p]);
+      if (u > u0) spacing = std::max({spacing, std::fabs(ccx[p] - ccx[p - 1]), std::fabs(ccy[p] - ccy[p - 1])});
+      if (v > v0) spacing = std::max({spacing, std::fabs(ccx[p] - ccx[p - width]), std::fabs(ccy[p] - ccy[p - width])});
     }
+  if (!exact_bounds) {
+    // Sub-samples lie within half a pixel of their centre: widen by a whole
+    // spacing (a conservative superset of the exact bounds).
+    const float m = spacing + 1e-6f;
+    b[0] -= m, b[1] += m, b[2] -= m, b[3] += m;
+  }
+  float* tb = const_cast<float*>(&tile_bounds[static_cast<size_t>(tile) * 4]);
+  if (exact_bounds) {
+    for (int v = v0; v < v1; ++v)
+      for (int u = u0; u < u1; ++u) {
+        const size_t p = static_cast<size_t>(v) * width + u;
+        for (int k = 0; k < samples; ++k) grow(sx[p * samples + k], sy[p * samples + k]);
+      }
+  }
+  std::copy(b, b + 4, tb);
+}
+
+void RayTable::ComputeSamples(const CameraModel& camera, int tile) const {
+  const int tx = tile % tiles_x, ty = tile / tiles_x;
+  float* csx = const_cast<float*>(sx.data());
+  float* csy = const_cast<float*>(sy.data());
+  const int u0 = tx * kTile, v0 = ty * kTile;
+  const int u1 = std::min(width, u0 + kTile), v1 = std::min(height, v0 + kTile);
+  for (int v = v0; v < v1; ++v)
+    for (int u = u0; u < u1; ++u) {
+      const size_t p = static_cast<size_t>(v) * width + u;
+      for (int k = 0; k < samples; ++k)
+        PixelRay(camera, u + sub_offsets[2 * k], v + sub_offsets[2 * k + 1], &csx[p * samples + k],
+                 &csy[p * samples + k]);
+    }
+}
+
+RayTable RayTable::Build(const CameraModel& camera, int samples) {
+  RayTable t = Layout(camera, samples);
+  const int n_tiles = t.tiles_x * t.tiles_y;
+  for (int tile = 0; tile < n_tiles; ++tile) t.ComputeSamples(camera, tile);
+  for (int tile = 0; tile < n_tiles; ++tile) t.ComputeCentres(camera, tile, /*exact_bounds=*/true);
+  return t;
+}
+
+std::shared_ptr<const RayTable> RayTable::BuildLazy(const CameraModel& camera, int samples) {
+  auto t = std::make_shared<RayTable>(Layout(camera, samples));
+  const size_t n_tiles = static_cast<size_t>(t->tiles_x) * t->tiles_y;
+  t->lazy_ = std::make_shared<Lazy>();
+  t->lazy_->camera = camera.Clone();
+  t->lazy_->centres_ready.reset(new std::atomic<uint8_t>[n_tiles]);
+  t->lazy_->samples_ready.reset(new std::atomic<uint8_t>[n_tiles]);
+  for (size_t i = 0; i < n_tiles; ++i) {
+    t->lazy_->centres_ready[i].store(0, std::memory_order_relaxed);
+    t->lazy_->samples_ready[i].store(0, std::memory_order_relaxed);
   }
   return t;
+}
+
+void RayTable::PrepareCentres(int tx0, int ty0, int tx1, int ty1) const {
+  if (!lazy_) return;
+  for (int ty = ty0; ty <= ty1; ++ty)
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      const int tile = ty * tiles_x + tx;
+      if (lazy_->centres_ready[tile].load(std::memory_order_acquire)) continue;
+      std::lock_guard<std::mutex> lock(lazy_->mutex);
+      if (lazy_->centres_ready[tile].load(std::memory_order_relaxed)) continue;
+      ComputeCentres(*lazy_->camera, tile, /*exact_bounds=*/false);
+      lazy_->centres_ready[tile].store(1, std::memory_order_release);
+    }
+}
+
+void RayTable::PrepareSamples(int tile) const {
+  if (!lazy_ || lazy_->samples_ready[tile].load(std::memory_order_acquire)) return;
+  std::lock_guard<std::mutex> lock(lazy_->mutex);
+  if (lazy_->samples_ready[tile].load(std::memory_order_relaxed)) return;
+  ComputeSamples(*lazy_->camera, tile);
+  lazy_->samples_ready[tile].store(1, std::memory_order_release);
 }
 
 // ---------------------------------------------------------------- frame
 
 Image Render(const Scene& scene, const RayTable& table, const Transform& T_world_cam,
              const RenderOptions& opt, const Transform* T_world_cam_end) {
+  Image img;
+  RenderInto(scene, table, T_world_cam, opt, &img, T_world_cam_end);
+  return img;
+}
+
+void RenderInto(const Scene& scene, const RayTable& table, const Transform& T_world_cam,
+                const RenderOptions& opt, Image* image, const Transform* T_world_cam_end) {
   VGRASP_CHECK(!table.empty());
+  VGRASP_CHECK(image != nullptr);
   const int W = table.width, H = table.height;
-  thread_local std::vector<float> rgb;  // reused: no page faults per frame
+  const ImageRect all{0, 0, W, H};
+  // The window to deliver; rendering covers it plus a one-pixel ring, so the
+  // anti-aliasing edge test sees the same neighbours as in a whole frame.
+  ImageRect win = opt.window.empty() ? all : opt.window.Intersect(all);
+  if (win.empty()) win = all;  // a window off the image: deliver the whole frame
+  const bool whole = win == all;
+  const ImageRect R = whole ? all : win.Grow(1).Intersect(all);
+  Scratch& scratch = ThreadScratch();
+  std::vector<float>& rgb = scratch.rgb;  // reused: no page faults per frame
   const int steps = (T_world_cam_end && opt.blur_steps > 1) ? opt.blur_steps : 1;
   if (steps == 1) {
-    RenderLinear(scene, table, T_world_cam, opt, rgb);
+    RenderLinear(scene, table, T_world_cam, opt, rgb, R);
   } else {
-    std::vector<float> one;
+    std::vector<float>& one = scratch.blur_one;
     const Eigen::Quaterniond q0(T_world_cam.linear()), q1(T_world_cam_end->linear());
+    if (rgb.size() < static_cast<size_t>(W) * H * 3) rgb.resize(static_cast<size_t>(W) * H * 3);
     for (int s = 0; s < steps; ++s) {
       const double a = steps == 1 ? 0 : static_cast<double>(s) / (steps - 1);
       Transform T = Transform::Identity();
       T.linear() = q0.slerp(a, q1).toRotationMatrix();
       T.translation() = (1 - a) * T_world_cam.translation() + a * T_world_cam_end->translation();
-      RenderLinear(scene, table, T, opt, one);
-      if (s == 0) rgb.assign(one.size(), 0.f);
-      for (size_t i = 0; i < one.size(); ++i) rgb[i] += one[i] / steps;
+      RenderLinear(scene, table, T, opt, one, R);
+      for (int v = R.y; v < R.y2(); ++v) {
+        const size_t i0 = (static_cast<size_t>(v) * W + R.x) * 3, i1 = (static_cast<size_t>(v) * W + R.x2()) * 3;
+        if (s == 0) std::fill(rgb.begin() + i0, rgb.begin() + i1, 0.f);
+        for (size_t i = i0; i < i1; ++i) rgb[i] += one[i] / steps;
+      }
     }
   }
   const int C = opt.grayscale ? 1 : 3;
-  Image img(W, H, C);
-  uint8_t* out = img.data();
+  const size_t n = static_cast<size_t>(W) * H;
+  // The output buffer: reused when it has this frame's shape and nobody else
+  // holds it; then only what the previous frame wrote outside the new window is
+  // cleared (a buffer is 0 outside its valid region).
+  const bool reuse = image->pixels && image->pixels.use_count() == 1 && image->width == W &&
+                     image->height == H && image->channels == C && image->pixels->size() == n * C;
+  if (!reuse) {
+    *image = Image(W, H, C);
+  } else {
+    const ImageRect prev = image->ValidRect();
+    uint8_t* base = image->data();
+    for (int v = prev.y; v < prev.y2(); ++v) {
+      uint8_t* row = base + static_cast<size_t>(v) * W * C;
+      if (v < win.y || v >= win.y2()) {
+        std::memset(row + static_cast<size_t>(prev.x) * C, 0, static_cast<size_t>(prev.width) * C);
+        continue;
+      }
+      if (prev.x < win.x)
+        std::memset(row + static_cast<size_t>(prev.x) * C, 0, static_cast<size_t>(std::min(win.x, prev.x2()) - prev.x) * C);
+      if (prev.x2() > win.x2()) {
+        const int from = std::max(win.x2(), prev.x);
+        std::memset(row + static_cast<size_t>(from) * C, 0, static_cast<size_t>(prev.x2() - from) * C);
+      }
+    }
+  }
+  image->valid = whole ? ImageRect{} : win;
+  uint8_t* out = image->data();
   const float gain = static_cast<float>(255.0 * opt.exposure);
   const std::vector<float>& gauss = GaussianTable();
-  const size_t n = static_cast<size_t>(W) * H;
   const size_t samples = n * C;
-  // A contiguous slice of the Gaussian table per frame, chosen by seed and frame.
+  // A contiguous slice of the Gaussian table per frame, chosen by seed and frame
+  // (pixel p, channel k uses noise[p * C + k], windowed or not).
   const size_t span = gauss.size() > samples ? gauss.size() - samples : 1;
   const float* noise = gauss.data() +
       SplitMix64(opt.seed * 0x9E3779B97F4A7C15ull ^ SplitMix64(opt.frame_index)) % span;
   const float sigma = opt.noise_sigma > 0 ? static_cast<float>(opt.noise_sigma) : 0.f;
-  if (C == 3) {
-    size_t i = 0;
+  // Rows of the window (the whole image: one run over every sample).
+  const int row_count = whole ? 1 : win.height;
+  for (int r = 0; r < row_count; ++r) {
+    const size_t p0 = whole ? 0 : static_cast<size_t>(win.y + r) * W + win.x;
+    const size_t p1 = whole ? n : p0 + win.width;
+    if (C == 3) {
+      size_t i = p0 * 3;
+      const size_t end = p1 * 3;
 #if defined(__SSE2__)
-    // 16 values at a time; same arithmetic and clamping as the scalar loop.
-    {
-      const __m128 vg = _mm_set1_ps(gain), vs = _mm_set1_ps(sigma), vh = _mm_set1_ps(0.5f);
-      const __m128 v0 = _mm_setzero_ps(), v255 = _mm_set1_ps(255.f);
-      auto q = [&](size_t j) {
-        const __m128 val = _mm_add_ps(_mm_add_ps(_mm_mul_ps(vg, _mm_loadu_ps(&rgb[j])),
-                                                 _mm_mul_ps(vs, _mm_loadu_ps(noise + j))), vh);
-        // std::min(255, std::max(0, val)), NaN -> 0 as in std::max(0.f, NaN).
-        return _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(val, v0), v255));
-      };
-      for (; i + 16 <= samples; i += 16) {
-        const __m128i a = _mm_packs_epi32(q(i), q(i + 4)), b = _mm_packs_epi32(q(i + 8), q(i + 12));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), _mm_packus_epi16(a, b));
+      // 16 values at a time; same arithmetic and clamping as the scalar loop.
+      {
+        const __m128 vg = _mm_set1_ps(gain), vs = _mm_set1_ps(sigma), vh = _mm_set1_ps(0.5f);
+        const __m128 v0 = _mm_setzero_ps(), v255 = _mm_set1_ps(255.f);
+        auto q = [&](size_t j) {
+          const __m128 val = _mm_add_ps(_mm_add_ps(_mm_mul_ps(vg, _mm_loadu_ps(&rgb[j])),
+                                                   _mm_mul_ps(vs, _mm_loadu_ps(noise + j))), vh);
+          // std::min(255, std::max(0, val)), NaN -> 0 as in std::max(0.f, NaN).
+          return _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(val, v0), v255));
+        };
+        for (; i + 16 <= end; i += 16) {
+          const __m128i a = _mm_packs_epi32(q(i), q(i + 4)), b = _mm_packs_epi32(q(i + 8), q(i + 12));
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), _mm_packus_epi16(a, b));
+        }
+      }
+#endif
+      for (; i < end; ++i)
+        out[i] = static_cast<uint8_t>(std::min(255.f, std::max(0.f, gain * rgb[i] + sigma * noise[i] + 0.5f)));
+    } else {
+      for (size_t p = p0; p < p1; ++p) {
+        const float val = gain * (0.114f * rgb[p * 3] + 0.587f * rgb[p * 3 + 1] + 0.299f * rgb[p * 3 + 2]);
+        out[p] = static_cast<uint8_t>(std::min(255.f, std::max(0.f, val + sigma * noise[p] + 0.5f)));
       }
     }
-#endif
-    for (; i < samples; ++i)
-      out[i] = static_cast<uint8_t>(std::min(255.f, std::max(0.f, gain * rgb[i] + sigma * noise[i] + 0.5f)));
-  } else {
-    for (size_t p = 0; p < n; ++p) {
-      const float val = gain * (0.114f * rgb[p * 3] + 0.587f * rgb[p * 3 + 1] + 0.299f * rgb[p * 3 + 2]);
-      out[p] = static_cast<uint8_t>(std::min(255.f, std::max(0.f, val + sigma * noise[p] + 0.5f)));
-    }
   }
-  return img;
 }
 
 // ---------------------------------------------------------------- scene building

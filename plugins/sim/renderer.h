@@ -17,6 +17,10 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "scene.h"
@@ -25,22 +29,64 @@
 
 namespace vgrasp::sim {
 
+// std::allocator that leaves elements uninitialised (no memset, and pages a
+// lazy ray table never needs are never touched).
+template <typename T>
+struct NoInitAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = NoInitAllocator<U>;
+  };
+  NoInitAllocator() = default;
+  template <typename U>
+  NoInitAllocator(const NoInitAllocator<U>&) {}
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
+using RayVector = std::vector<float, NoInitAllocator<float>>;
+
 class RayTable {
  public:
   static constexpr int kTile = 16;
   // samples: anti-aliasing sub-samples per edge pixel, 4 (rotated grid), 8 or 16 (n-rooks).
   static RayTable Build(const CameraModel& camera, int samples = 4);
+  // The same rays, computed per 16x16 tile the first time a frame needs them
+  // (centre rays of the tiles a frame covers; sub-sample rays only of tiles with
+  // anti-aliased edge pixels): a tracking window costs only its own tiles, and a
+  // whole frame only the sub-samples of its edge tiles. Thread-safe (the render
+  // calls Prepare*). Keeps a clone of the camera. Images are bit-identical to
+  // Build()'s (tile bounds are widened by a ray spacing, which only adds
+  // primitives that hit no ray of the tile to its candidate list).
+  static std::shared_ptr<const RayTable> BuildLazy(const CameraModel& camera, int samples = 4);
+  // Make the centre rays and bounds of every tile meeting R (pixels) valid.
+  void PrepareCentres(int tx0, int ty0, int tx1, int ty1) const;
+  // Make the sub-sample rays of tile `tile` valid.
+  void PrepareSamples(int tile) const;
+  bool lazy() const { return lazy_ != nullptr; }
 
   int width = 0, height = 0, samples = 0;
   int tiles_x = 0, tiles_y = 0;
   // Pixel-centre rays (x/z, y/z), structure of arrays, row-major.
-  std::vector<float> cx, cy;
+  RayVector cx, cy;
   // Sub-sample rays: pixel p, sample k at index p * samples + k.
-  std::vector<float> sx, sy;
+  RayVector sx, sy;
   std::vector<float> sub_offsets;  // 2 * samples pixel offsets (du, dv)
   // Per tile: normalised-coordinate bounds [xmin, xmax, ymin, ymax].
   std::vector<float> tile_bounds;
   bool empty() const { return width == 0; }
+
+ private:
+  struct Lazy;
+  static RayTable Layout(const CameraModel& camera, int samples);
+  void ComputeCentres(const CameraModel& camera, int tile, bool exact_bounds) const;
+  void ComputeSamples(const CameraModel& camera, int tile) const;
+  std::shared_ptr<Lazy> lazy_;
 };
 
 struct RenderOptions {
@@ -52,10 +98,20 @@ struct RenderOptions {
   bool grayscale = false;        // 1-channel output
   // Motion blur: average of `blur_steps` renders from T_world_cam to T_world_cam_end.
   int blur_steps = 1;
+  // Tracking window: render only these pixels (empty = the whole image). The
+  // result marks it as Image::valid and is 0 outside; inside, every pixel equals
+  // the whole frame's (same rays, anti-aliasing and noise).
+  ImageRect window;
 };
 
 // T_world_cam_end: the camera pose at the end of the exposure (motion blur only).
 Image Render(const Scene& scene, const RayTable& table, const Transform& T_world_cam,
              const RenderOptions& options, const Transform* T_world_cam_end = nullptr);
+// The same into `image`, reusing its pixel buffer when it has the frame's size
+// and channels and no other owner (no allocation; only what the previous frame
+// wrote outside the new window is cleared). A buffer handed out and still held
+// elsewhere is never written: a new one is allocated.
+void RenderInto(const Scene& scene, const RayTable& table, const Transform& T_world_cam,
+                const RenderOptions& options, Image* image, const Transform* T_world_cam_end = nullptr);
 
 }  // namespace vgrasp::sim

@@ -45,7 +45,8 @@ std::shared_ptr<const RayTable> CachedTable(const CameraModel& cam, int samples)
   std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
-  auto table = std::make_shared<const RayTable>(RayTable::Build(cam, samples));
+  // Lazy: rays are computed per tile when a frame first needs them.
+  std::shared_ptr<const RayTable> table = RayTable::BuildLazy(cam, samples);
   cache[key] = table;
   return table;
 }
@@ -132,6 +133,7 @@ void SimBackend::Reset(uint64_t seed) {
     c.next_capture_s = 0;
     c.frames = 0;
     c.last = CameraFrame();
+    c.hint = CameraHint();
     c.has_prev = false;
   }
 }
@@ -378,7 +380,9 @@ const RayTable& SimBackend::Table(const CameraModel& model) {
   return *CachedTable(model, scenario_.sim.render.antialias_samples);
 }
 
-Image SimBackend::RenderCamera(const std::string& camera) {
+Image SimBackend::RenderCamera(const std::string& camera) { return RenderFrame(camera, ImageRect{}, nullptr); }
+
+Image SimBackend::RenderFrame(const std::string& camera, const ImageRect& window, CameraState* state) {
   const Transform T_world_cam = T_world_camera(camera);  // validates the name
   const CameraModel* model = nullptr;
   if (camera == "head_left") model = scenario_.robot.head_left.get();
@@ -393,13 +397,31 @@ Image SimBackend::RenderCamera(const std::string& camera) {
   auto it = cameras_.find(camera);
   if (it != cameras_.end()) frames = it->second.frames;
   opt.seed = SplitMixImpl(seed_ ^ NameHash(camera));
-  opt.frame_index = frames;
+  // The noise pattern follows the camera's capture slot (time / period), not the
+  // number of frames rendered so far: skipping frames (inactive or unwanted
+  // cameras, thinned rates) leaves every later frame as it would have been.
+  opt.frame_index = it != cameras_.end()
+                        ? static_cast<uint64_t>(std::max<long long>(0, std::llround(clock_->Now() / it->second.period_s)))
+                        : frames;
   opt.blur_steps = rs.motion_blur_steps;
+  opt.window = window;
   const Scene scene = BuildScene();
   const Transform* prev = (it != cameras_.end() && it->second.has_prev) ? &it->second.T_world_cam_prev : nullptr;
+  // A free pooled buffer (no allocation, no page faults), else a new one.
+  Image fresh;
+  Image* out = &fresh;
+  if (state) {
+    for (Image& b : state->pool)
+      if (b.pixels.use_count() == 1) out = &b;
+    if (out == &fresh && state->pool.size() < 4) {
+      state->pool.emplace_back();
+      out = &state->pool.back();
+    }
+  }
   // Motion blur from the previous control cycle's pose to now.
-  return prev && rs.motion_blur_steps > 1 ? Render(scene, Table(*model), *prev, opt, &T_world_cam)
-                                          : Render(scene, Table(*model), T_world_cam, opt);
+  if (prev && rs.motion_blur_steps > 1) RenderInto(scene, Table(*model), *prev, opt, out, &T_world_cam);
+  else RenderInto(scene, Table(*model), T_world_cam, opt, out);
+  return *out;
 }
 
 Observation SimBackend::Observe() {
@@ -427,13 +449,17 @@ Observation SimBackend::Observe() {
     a.gripper_closed = grasped_[i] >= 0 || gripper_opening_[i] <= 0.5;
   }
   for (auto& [name, c] : cameras_) {
-    const bool active = !none_wanted_ && (active_cameras_.empty() || active_cameras_.count(name) > 0);
+    // Tracking-window hints: not wanted (nobody looks at it), or thinned.
+    const bool thinned = c.hint.min_period_s > 0 && c.frames > 0 &&
+                         now - c.last.stamp_s < c.hint.min_period_s - 0.5 * c.period_s;
+    const bool active = !none_wanted_ && (active_cameras_.empty() || active_cameras_.count(name) > 0) &&
+                        c.hint.wanted && !thinned;
     const bool due = now + 1e-9 >= c.next_capture_s;
     if (due && !active) {
       // Keep the camera's schedule so it resumes on its own slots when reactivated.
       while (c.next_capture_s <= now + 1e-9) c.next_capture_s += c.period_s;
     } else if (due) {
-      c.last.image = RenderCamera(name);
+      c.last.image = RenderFrame(name, c.hint.window ? *c.hint.window : ImageRect{}, &c);
       c.last.stamp_s = now;
       ++c.frames;
       while (c.next_capture_s <= now + 1e-9) c.next_capture_s += c.period_s;
@@ -454,6 +480,13 @@ void SimBackend::SetActiveCameras(const std::vector<std::string>& cameras) {
   for (const auto& name : cameras)
     if (cameras_.count(name)) active_cameras_.insert(name), any = true;
   none_wanted_ = !cameras.empty() && !any;
+}
+
+void SimBackend::SetCameraHints(const std::map<std::string, CameraHint>& hints) {
+  for (auto& [name, c] : cameras_) {
+    auto it = hints.find(name);
+    c.hint = it == hints.end() ? CameraHint() : it->second;
+  }
 }
 
 int SimBackend::frames_rendered(const std::string& camera) const {

@@ -40,6 +40,10 @@ class SimBackend final : public RobotBackend {
   // Rendering is most of the simulator's cost, so skipping unused cameras is
   // what makes headless runs fast. Inactive cameras keep their last frame, not fresh.
   void SetActiveCameras(const std::vector<std::string>& cameras) override;
+  // Tracking windows (perception.camera_windows): a camera not wanted is not
+  // rendered; a window hint renders only that region (Image::valid, 0 outside);
+  // min_period_s thins the camera's frames. Unknown camera names are ignored.
+  void SetCameraHints(const std::map<std::string, CameraHint>& hints) override;
   int frames_rendered(const std::string& camera) const;
 
   // For the CLI and tests: a frame of one camera at the current state (no rate
@@ -66,7 +70,11 @@ class SimBackend final : public RobotBackend {
     CameraFrame last;
     Transform T_world_cam_prev = Transform::Identity();
     bool has_prev = false;
+    CameraHint hint;          // from SetCameraHints (default: whole frames at the camera's rate)
+    std::vector<Image> pool;  // frame buffers, reused once nobody else holds them
   };
+  // A frame of `camera` into a pooled buffer (window: see RenderOptions::window).
+  Image RenderFrame(const std::string& camera, const ImageRect& window, CameraState* state);
   const RayTable& Table(const CameraModel& model);
   void Step(double h);
   void UpdateContacts(double h);

@@ -1,8 +1,20 @@
 // Stage 5, grasping (Table 4: force, no vision). Advance each hand along its
 // approach axis until the force sensor reports contact, close the gripper, then
-// turn the valve about its (believed) axis by the commanded angle with a hybrid
-// force/position law: position control along the circle's tangent, force control
-// (comply with the measured force, driving it to zero) in the other directions.
+// turn the valve about its axis by the commanded angle with a hybrid
+// force/position law: position control of the turning direction only (the
+// tangent of the circle about the axis), admittance in the constrained
+// directions (radial and axial force, torque off the axis: the hand moves along
+// them, driving them to zero), and a tangential yield above `turn_force_n` so
+// the hands never fight the valve or each other.
+//
+// The valve axis: by default re-anchored on the hands at the end of precise
+// alignment (`axis_from_hands`): each hand is then at its TAUGHT pose relative to
+// its handle, so T_base_valve = T_base_hand · (T_valve_hand*)⁻¹ — the wrist
+// camera's accuracy instead of the head cameras' (whose valve pose carries every
+// head-eye and kinematic error: 30 mm off the true axis with 2° / 10 mm of
+// head-eye error, enough to load the grasped handles with 60 N within 10°).
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "stages.h"
@@ -20,12 +32,36 @@ ParamSchema GraspStage::Schema() {
       .Number("turn_angle_deg", 90, "commanded valve rotation (deg) about the valve axis pointing out of its face "
                                      "(towards the robot): positive = counter-clockwise as the robot sees it")
       .Number("turn_rate_rad_s", 0.25, "valve turning speed (rad/s)")
-      .Number("force_gain_mm_s_per_n", 1.5, "compliance: hand velocity per newton of measured force")
-      .Number("max_force_n", 60, "fail (safely) above this force magnitude (N)");
+      .Number("force_gain_mm_s_per_n", 1.5, "admittance: hand velocity per newton of constraint force (mm/s/N)")
+      .Number("torque_gain_rad_s_per_nmm", 2e-4,
+              "admittance: hand angular velocity per N·mm of torque off the valve axis (rad/s per N·mm)")
+      .Number("turn_force_n", 15, "tangential force the turn may use; above it the hand yields along the tangent (N)")
+      .Bool("compliant", true, "admittance law (false: the first cut — compliance off the tangent only, no yield)")
+      .Bool("axis_from_hands", true,
+               "valve axis re-anchored on the hands' poses at the end of precise alignment via the taught "
+               "task.target.pregrasp (false: the head cameras' valve pose from coarse alignment)")
+      .Number("max_force_n", 60, "fail (safely) above this force magnitude (N): the safety abort");
   return s;
 }
 
 namespace {
+// Mean pose: translations averaged, rotations by the normalised quaternion mean
+// (the samples are within a few degrees of each other).
+Transform MeanPose(const std::vector<Transform>& Ts) {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();
+  const Eigen::Quaterniond q0(Ts.front().linear());
+  for (const auto& T : Ts) {
+    p += T.translation();
+    Eigen::Quaterniond qi(T.linear());
+    if (qi.dot(q0) < 0) qi.coeffs() *= -1;
+    q += qi.coeffs();
+  }
+  Eigen::Quaterniond qm(q[3], q[0], q[1], q[2]);
+  qm.normalize();
+  return MakeTransform(qm.toRotationMatrix(), p / static_cast<double>(Ts.size()));
+}
+
 Eigen::Vector3d Vec3Param(const Value& v) {
   const auto d = v.AsDoubleList();
   if (d.size() != 3) v.Fail("expected 3 numbers");
@@ -45,6 +81,55 @@ void GraspStage::Enter(StageContext& ctx) {
     T_base_valve_ = ctx.frames().T_base("world") * ctx.poses().at("T_world_valve");
   else
     throw Error(ExitCode::kConfig, "grasp: no valve pose (the grasp stage must follow coarse_align)");
+  axis_source_ = "head cameras (coarse_align)";
+  if (p_.At("axis_from_hands").AsBool()) {
+    const Value* pregrasp = ctx.task().Find("target") ? ctx.task().At("target").Find("pregrasp") : nullptr;
+    std::vector<Transform> anchored;
+    for (int arm : ctx.arms()) {
+      if (!pregrasp || !pregrasp->Find(ArmName(arm))) continue;
+      const Transform T_valve_hand = TransformParam(pregrasp->At(ArmName(arm)));
+      anchored.push_back(ctx.frames().T_base(std::string("hand_") + ArmName(arm)) * T_valve_hand.inverse());
+    }
+    if (!anchored.empty()) {
+      T_base_valve_ = MeanPose(anchored);
+      axis_source_ = "hands (taught pre-grasp poses)";
+    }
+  }
+  ctx.memory().Set("grasp_axis_source", axis_source_);
+}
+
+GraspStage::TurnGains GraspStage::TurnGains::FromParams(const Value& p) {
+  TurnGains g;
+  g.force_gain = p.At("force_gain_mm_s_per_n").AsDouble();
+  g.torque_gain = p.At("torque_gain_rad_s_per_nmm").AsDouble();
+  g.turn_force_n = p.At("turn_force_n").AsDouble();
+  g.compliant = p.At("compliant").AsBool();
+  return g;
+}
+
+Twist GraspStage::TurnTwist(const Eigen::Vector3d& p_hand, const Eigen::Vector3d& F, const Eigen::Vector3d& tau,
+                            const Eigen::Vector3d& c, const Eigen::Vector3d& a, double w, const TurnGains& g) {
+  const Eigen::Vector3d r = p_hand - c;
+  Eigen::Vector3d tangent = a.cross(r);
+  const Eigen::Vector3d v_pos = w * tangent;  // position part: along the circle at the turning rate
+  if (tangent.norm() > 1e-9) tangent.normalize();
+  const double F_t = F.dot(tangent);
+  Twist tw;
+  if (!g.compliant) {
+    // The first cut: comply with the force off the tangent, rotate rigidly.
+    tw << v_pos + g.force_gain * (F - F_t * tangent), w * a;
+    return tw;
+  }
+  // Admittance in the constrained directions: move along the measured force
+  // (radial and axial; F is the force ON the hand, so moving along it unloads it).
+  Eigen::Vector3d v = v_pos + g.force_gain * (F - F_t * tangent);
+  // Tangential yield: beyond the force the turn needs, give way along the tangent.
+  const double excess = F_t - std::clamp(F_t, -g.turn_force_n, g.turn_force_n);
+  v += g.force_gain * excess * tangent;
+  // Rotational admittance: turn along the torque off the valve axis.
+  const Eigen::Vector3d tau_off = tau - tau.dot(a) * a;
+  tw << v, w * a + g.torque_gain * tau_off;
+  return tw;
 }
 
 StageOutput GraspStage::Step(StageContext& ctx, const Observation& obs) {
@@ -136,16 +221,10 @@ StageOutput GraspStage::Step(StageContext& ctx, const Observation& obs) {
       const double w = dir * p_.At("turn_rate_rad_s").AsDouble();
       for (int arm : ctx.arms()) {
         const Transform& T_base_hand = frames.T_base(std::string("hand_") + ArmName(arm));
-        const Eigen::Vector3d r = T_base_hand.translation() - c_base;
-        const Eigen::Vector3d v_pos = w * a.cross(r);  // position part: along the circle
-        Eigen::Vector3d tangent = a.cross(r);
-        if (tangent.norm() > 1e-9) tangent.normalize();
-        // Force part: comply with the measured force (hand frame → base), except along the tangent.
-        Eigen::Vector3d f = T_base_hand.linear() * obs.arms[arm].wrench.head<3>();
-        f -= f.dot(tangent) * tangent;
-        Twist tw;
-        tw << v_pos + p_.At("force_gain_mm_s_per_n").AsDouble() * f, w * a;
-        out.intent.hand_twist_in_base[arm] = tw;
+        const Eigen::Vector3d F = T_base_hand.linear() * obs.arms[arm].wrench.head<3>();  // on the hand, base
+        const Eigen::Vector3d tau = T_base_hand.linear() * obs.arms[arm].wrench.tail<3>();
+        out.intent.hand_twist_in_base[arm] =
+            TurnTwist(T_base_hand.translation(), F, tau, c_base, a, w, TurnGains::FromParams(p_));
         out.intent.gripper[arm] = GripperCommand::kClose;
       }
       out.status.error_norm = std::abs(goal) - dir * turned_rad_;

@@ -5,9 +5,20 @@
 // e = (u* − u, v* − v, s/s* − 1, θ* − θ); decoupled P-law on the camera's
 // (Δx, Δy, Δz, Δθz). The camera is mounted roughly aligned with the hand, so the
 // camera-frame motion is mapped to the hand through the believed T_hand_wrist.
+//
+// Extension (ours, `tilt_control`, on by default): the chapter's 4-DOF law leaves
+// the two rotations about the camera's x and y axes to coarse alignment, i.e. to
+// the head-eye calibration. We close them on the wrist image too: the green
+// mark's plane normal n in the wrist camera (its four vertices from the
+// `quad_detector`, the plane from a monocular pose `estimator`) is servoed to the
+// normal n* recorded at the taught pose: ω = λ_t · (n* × n), rotating about the
+// mark centre so the image features of eq. 45 stay put (v = p × ω). With
+// `tilt_control: false` the stage is exactly the chapter's eq. 45–46.
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "stages.h"
+#include "vgrasp/perception/pose_estimator.h"
 
 namespace vgrasp::stages {
 
@@ -24,7 +35,17 @@ ParamSchema PreciseAlignStage::Schema() {
       .Number("tolerance_rad", 0.005, "|θ* − θ| below this (rad)")
       .Integer("hold_frames", 3, "consecutive fresh frames within tolerance to end")
       .Number("min_area_px", 50, "smallest green blob accepted (px)")
-      .Number("lost_timeout_s", 1.0, "report the mark lost after this long unseen (s)");
+      .Number("lost_timeout_s", 1.0, "report the mark lost after this long unseen (s)")
+      .Bool("tilt_control", true,
+            "also servo the two rotations eq. 46 leaves open (the mark plane's normal in the wrist camera, to "
+            "f*.normal_in_cam); false = the chapter's 4-DOF law exactly")
+      .NumberList("green_size_mm", {80, 40}, "green mark size (width, height) for the pose estimator (mm)")
+      .Number("tilt_gain", 1.0, "λ_t of the tilt law ω = λ_t · (n* × n) (1/s)")
+      .Number("tilt_filter", 0.3, "weight of a new normal in the running estimate (0..1]")
+      .Number("tolerance_tilt_rad", 0.004, "angle between the filtered normal and n* below this (rad)");
+  AddComponentParams(s, "quad_detector", "rect_vertices",
+                     "detector of the green mark's vertices (tilt control; default params: detector_params)");
+  AddComponentParams(s, "estimator", "shape_constraint", "monocular pose estimator of the green mark (tilt control)");
   return s;
 }
 
@@ -48,7 +69,20 @@ Twist PreciseAlignStage::CameraTwist(const Eigen::Vector4d& e, const Eigen::Vect
   return t;
 }
 
+Eigen::Vector3d PreciseAlignStage::TiltRate(const Eigen::Vector3d& n_star, const Eigen::Vector3d& n, double gain) {
+  // A fixed direction seen from a camera turning at ω (camera frame) moves as
+  // ṅ = −ω × n; with ω = λ (n* × n): ṅ = λ (n* − (n·n*) n), so d(n·n*)/dt =
+  // λ (1 − (n·n*)²) ≥ 0: n turns onto n* along the great circle.
+  return gain * n_star.cross(n);
+}
+
+double PreciseAlignStage::TiltError(const Eigen::Vector3d& n_star, const Eigen::Vector3d& n) {
+  return std::atan2(n_star.cross(n).norm(), n_star.dot(n));
+}
+
 namespace {
+Eigen::Vector2d QuadCentre(const Quad& q) { return 0.25 * (q.corners[0] + q.corners[1] + q.corners[2] + q.corners[3]); }
+
 Eigen::Vector4d ReadFStar(const Value& v) {
   return Eigen::Vector4d(v.At("u").AsDouble(), v.At("v").AsDouble(), v.At("s").AsDouble(), v.At("theta_rad").AsDouble());
 }
@@ -59,6 +93,11 @@ void PreciseAlignStage::Enter(StageContext& ctx) {
   last_seen_s_ = {ctx.time_s(), ctx.time_s()};
   ok_cycles_ = {0, 0};
   last_twist_ = {};
+  normal_ = {};
+  p_mark_ = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  tilt_stamp_s_ = {-1, -1};
+  last_T_cam_mark_ = {};
+  const bool tilt = p_.At("tilt_control").AsBool();
   const Value* fs = p_.Find("f_star");
   if (!fs || !fs->IsMap() || fs->size() == 0) fs = ctx.task().Find("f_star");
   if (!fs)
@@ -67,6 +106,19 @@ void PreciseAlignStage::Enter(StageContext& ctx) {
   for (int arm : ctx.arms()) {
     f_star_[arm] = ReadFStar(fs->At(ArmName(arm)));
     if (f_star_[arm][2] <= 0) fs->At(ArmName(arm)).At("s").Fail("f*.s must be > 0");
+    if (tilt) {
+      const Value* nv = fs->At(ArmName(arm)).Find("normal_in_cam");
+      if (!nv)
+        throw Error(ExitCode::kConfig,
+                    std::string("precise_align: tilt_control needs f*.") + ArmName(arm) +
+                        ".normal_in_cam (the mark's normal at the taught pose): re-teach with `vgrasp teach`, or "
+                        "set tilt_control: false for the chapter's 4-DOF law",
+                    {fs->At(ArmName(arm)).where().file, fs->At(ArmName(arm)).where().line});
+      const std::vector<double> n = nv->AsDoubleList();
+      if (n.size() != 3 || Eigen::Vector3d(n[0], n[1], n[2]).norm() < 1e-6)
+        nv->Fail("normal_in_cam: expected a non-zero 3-vector");
+      n_star_[arm] = Eigen::Vector3d(n[0], n[1], n[2]).normalized();
+    }
   }
 }
 
@@ -78,6 +130,7 @@ StageOutput PreciseAlignStage::Step(StageContext& ctx, const Observation& obs) {
   const std::vector<double> g = p_.At("gains").AsDoubleList();
   if (g.size() != 4) p_.At("gains").Fail("gains: expected 4 numbers (u, v, s, θ)");
   const Eigen::Vector4d gains(g[0], g[1], g[2], g[3]);
+  const bool tilt = p_.At("tilt_control").AsBool();
   bool all_ok = true;
   double worst = 0;
   for (int arm : ctx.arms()) {
@@ -86,6 +139,7 @@ StageOutput PreciseAlignStage::Step(StageContext& ctx, const Observation& obs) {
     Look(ctx, obs, cam, det, p_.At("min_area_px").AsDouble(), &wrist_[arm]);
     const Sighting& s = wrist_[arm];
     if (s.updated && s.blob) last_seen_s_[arm] = t;
+    if (tilt && s.updated && s.blob) UpdateNormal(ctx, obs, arm);
     if (t - last_seen_s_[arm] > p_.At("lost_timeout_s").AsDouble()) {
       out.status = {StageState::kLost, 1, "green mark lost in the " + cam + " camera"};
       out.intent = ControlIntent();
@@ -103,12 +157,19 @@ StageOutput PreciseAlignStage::Step(StageContext& ctx, const Observation& obs) {
     ev.Set("e_v_px", e[1]);
     ev.Set("e_s", e[2]);
     ev.Set("e_theta_rad", e[3]);
+    const bool have_normal = tilt && normal_[arm] && t - tilt_stamp_s_[arm] <= p_.At("lost_timeout_s").AsDouble();
+    double e_tilt = 0;
+    if (have_normal) {
+      e_tilt = TiltError(n_star_[arm], *normal_[arm]);
+      ev.Set("e_tilt_rad", e_tilt);
+    }
     ctx.errors().Set(name, ev);
     worst = std::max(worst, std::max(std::abs(e[0]), std::abs(e[1])));
     const bool ok = std::abs(e[0]) < p_.At("tolerance_px").AsDouble() &&
                     std::abs(e[1]) < p_.At("tolerance_px").AsDouble() &&
                     std::abs(e[2]) < p_.At("tolerance_s").AsDouble() &&
-                    std::abs(e[3]) < p_.At("tolerance_rad").AsDouble();
+                    std::abs(e[3]) < p_.At("tolerance_rad").AsDouble() &&
+                    (!tilt || (have_normal && e_tilt < p_.At("tolerance_tilt_rad").AsDouble()));
     if (s.updated) ok_cycles_[arm] = ok ? ok_cycles_[arm] + 1 : 0;
     if (ok_cycles_[arm] < p_.At("hold_frames").AsInt()) all_ok = false;
     if (ok && ok_cycles_[arm] >= p_.At("hold_frames").AsInt()) {
@@ -120,14 +181,72 @@ StageOutput PreciseAlignStage::Step(StageContext& ctx, const Observation& obs) {
     const Eigen::Vector4d K = ctx.model().camera(cam) ? ctx.model().camera(cam)->intrinsics()
                                                       : Eigen::Vector4d(500, 500, 0, 0);
     Twist cam_twist = CameraTwist(e, gains, depth, K[0], K[1]);
-    cam_twist.head<3>() = SaturateNorm(Eigen::Vector3d(cam_twist.head<3>()), p_.At("max_speed_mm_s").AsDouble());
     cam_twist[5] = std::clamp(cam_twist[5], -p_.At("max_rot_rad_s").AsDouble(), p_.At("max_rot_rad_s").AsDouble());
+    if (have_normal) {
+      // Tilt law, rotating about the mark centre p (camera frame): a point fixed
+      // in the world moves as ṗ = −v − ω × p, so v = p × ω keeps it in place.
+      Eigen::Vector3d w_tilt = TiltRate(n_star_[arm], *normal_[arm], p_.At("tilt_gain").AsDouble());
+      w_tilt = SaturateNorm(w_tilt, p_.At("max_rot_rad_s").AsDouble());
+      cam_twist.tail<3>() += w_tilt;
+      cam_twist.head<3>() += p_mark_[arm].cross(w_tilt);
+    }
+    cam_twist.head<3>() = SaturateNorm(Eigen::Vector3d(cam_twist.head<3>()), p_.At("max_speed_mm_s").AsDouble());
     out.intent.hand_twist_in_base[arm] =
         HandTwistFromCameraTwist(ctx.frames().T_base("hand_" + name), ctx.model().T_hand_wrist[arm], cam_twist);
   }
   out.status.error_norm = worst;
+  if (all_ok && tilt) {
+    out.status = {StageState::kDone, worst, "wrist features and mark normal within tolerance of f*"};
+    return out;
+  }
   if (all_ok) out.status = {StageState::kDone, worst, "wrist features within tolerance of f*"};
   return out;
+}
+
+void PreciseAlignStage::UpdateNormal(StageContext& ctx, const Observation& obs, int arm) {
+  const std::string cam = std::string("wrist_") + ArmName(arm);
+  const CameraModel* model = ctx.model().camera(cam);
+  auto it = obs.cameras.find(cam);
+  if (!model || it == obs.cameras.end()) return;
+  const Value det_defaults = ComponentParams(p_, "detector", Value::Map());
+  FeatureDetector& qdet = ctx.Detector(p_.At("quad_detector").AsString(), ComponentParams(p_, "quad_detector", det_defaults));
+  const Features f = qdet.Detect(it->second.image, model);
+  Value fv = ctx.features().Find(cam) ? ctx.features().At(cam) : Value::Map();
+  // The quad of the mark the blob law servoes: nearest the blob centroid.
+  // (The quad's centre, not its blob's centroid: the handle hides part of the blob.)
+  const Eigen::Vector2d c = wrist_[arm].blob->centroid;
+  const Quad* best = nullptr;
+  for (const Quad& q : f.quads)
+    if (!best || (QuadCentre(q) - c).norm() < (QuadCentre(*best) - c).norm()) best = &q;
+  if (!best || (QuadCentre(*best) - c).norm() > 0.5 * std::sqrt(wrist_[arm].blob->area_px)) {
+    fv.Set("tilt_message", f.message.empty() ? std::string("no quad at the green blob") : f.message);
+    ctx.features().Set(cam, fv);
+    return;
+  }
+  const std::vector<double> size = p_.At("green_size_mm").AsDoubleList();
+  if (size.size() != 2) p_.At("green_size_mm").Fail("green_size_mm: expected [width, height]");
+  RectangleObservation ro;
+  ro.width_mm = size[0];
+  ro.height_mm = size[1];
+  ro.left = model;
+  ro.left_quad = *best;
+  ro.prior_T_cam_rect = last_T_cam_mark_[arm];
+  const PoseEstimate pe =
+      ctx.Estimator(p_.At("estimator").AsString(), ComponentParams(p_, "estimator", Value::Map())).Estimate(ro);
+  if (!pe.ok) {
+    fv.Set("tilt_message", pe.message);
+    ctx.features().Set(cam, fv);
+    return;
+  }
+  last_T_cam_mark_[arm] = pe.T_cam_rect;
+  const Eigen::Vector3d n = pe.T_cam_rect.linear().col(2);  // z: away from the camera, whatever the symmetry
+  const double alpha = normal_[arm] ? std::clamp(p_.At("tilt_filter").AsDouble(), 1e-3, 1.0) : 1.0;
+  normal_[arm] = Eigen::Vector3d(((1 - alpha) * (normal_[arm] ? *normal_[arm] : n) + alpha * n).normalized());
+  p_mark_[arm] = (1 - alpha) * p_mark_[arm] + alpha * pe.T_cam_rect.translation();
+  tilt_stamp_s_[arm] = ctx.time_s();
+  fv.Set("normal_in_cam", Vec3ToValue(*normal_[arm]));
+  fv.Set("p_mark_in_cam_mm", Vec3ToValue(p_mark_[arm]));
+  ctx.features().Set(cam, fv);
 }
 
 }  // namespace vgrasp::stages

@@ -21,24 +21,105 @@ Value ComponentParams(const Value& params, const std::string& key, const Value& 
   return p && p->IsMap() ? *p : defaults;
 }
 
+std::optional<ImageRect> TrackingWindow(const ImageRect& box, const Eigen::Vector2d& motion_px, int width, int height) {
+  if (box.empty() || width <= 0 || height <= 0) return std::nullopt;
+  const double side = std::max(box.width, box.height);
+  const double margin = std::max<double>(kWindowMinMarginPx, kWindowMarginFraction * side) +
+                        kWindowMotionGain * (std::abs(motion_px.x()) + std::abs(motion_px.y()));
+  const ImageRect all{0, 0, width, height};
+  const ImageRect w = box.Grow(static_cast<int>(std::ceil(margin))).Intersect(all);
+  if (w.empty() || static_cast<double>(w.area()) > kWindowMaxFraction * static_cast<double>(all.area()))
+    return std::nullopt;
+  return w;
+}
+
+namespace {
+
+ImageRect BlobBox(const Blob& b) { return ImageRect{b.bbox[0], b.bbox[1], b.bbox[2], b.bbox[3]}; }
+
+// Does the box touch an edge of `valid` that is not the image's own border?
+bool TouchesInnerEdge(const ImageRect& box, const ImageRect& valid, int width, int height) {
+  return (valid.x > 0 && box.x <= valid.x) || (valid.y > 0 && box.y <= valid.y) ||
+         (valid.x2() < width && box.x2() >= valid.x2()) || (valid.y2() < height && box.y2() >= valid.y2());
+}
+
+}  // namespace
+
 void Look(StageContext& ctx, const Observation& obs, const std::string& camera, FeatureDetector& detector,
           double min_area_px, Sighting* last) {
   last->updated = false;
+  auto request = [&] {
+    ctx.RequestCamera(camera, ctx.camera_windows() ? last->next_window : std::nullopt,
+                      last->blob.has_value() || last->quad.has_value());
+  };
   auto it = obs.cameras.find(camera);
-  if (it == obs.cameras.end() || !it->second.fresh || it->second.image.empty()) return;
-  if (it->second.stamp_s == last->stamp_s) return;
-  const Features f = detector.Detect(it->second.image, ctx.model().camera(camera));
+  if (it == obs.cameras.end() || !it->second.fresh || it->second.image.empty() ||
+      it->second.stamp_s == last->stamp_s) {
+    request();
+    return;
+  }
+  const Image& image = it->second.image;
+  const Features f = detector.Detect(image, ctx.model().camera(camera));
+  last->clipped = false;
+  if (image.windowed()) {
+    const ImageRect valid = image.ValidRect();
+    for (const auto& b : f.blobs)
+      if (b.area_px >= min_area_px && TouchesInnerEdge(BlobBox(b), valid, image.width, image.height))
+        last->clipped = true;
+    if (last->clipped) {
+      // Cut by the window: not a measurement. The next frame is whole.
+      last->stamp_s = it->second.stamp_s;
+      last->next_window.reset();
+      last->track_stamp_s = -1;
+      Value v = Value::Map();
+      v.Set("message", "detection cut by the tracking window; next frame whole");
+      ctx.features().Set(camera, v);
+      request();
+      return;
+    }
+  }
   last->stamp_s = it->second.stamp_s;
   last->updated = true;
   last->blob.reset();
   last->blobs.clear();
   last->quad.reset();
+  ImageRect box;
   for (const auto& b : f.blobs)
     if (b.area_px >= min_area_px) {
       if (!last->blob) last->blob = b;
       last->blobs.push_back(b);
+      box = box.Union(BlobBox(b));
     }
-  if (!f.quads.empty()) last->quad = f.quads.front();
+  if (!f.quads.empty()) {
+    last->quad = f.quads.front();
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (const auto& c : last->quad->corners) {
+      x0 = std::min(x0, c.x()), y0 = std::min(y0, c.y());
+      x1 = std::max(x1, c.x()), y1 = std::max(y1, c.y());
+    }
+    const int ix = static_cast<int>(std::floor(x0)), iy = static_cast<int>(std::floor(y0));
+    box = box.Union(ImageRect{ix, iy, static_cast<int>(std::ceil(x1)) - ix + 1, static_cast<int>(std::ceil(y1)) - iy + 1});
+  }
+  // The window for the next frame: around what was found, grown by the box's
+  // motion over the last frame interval (centre shift + growth).
+  if (box.empty()) {
+    last->next_window.reset();
+    last->track_stamp_s = -1;
+  } else {
+    Eigen::Vector2d motion = Eigen::Vector2d::Zero();
+    if (last->track_stamp_s >= 0 && !last->track_box.empty()) {
+      const ImageRect& p = last->track_box;
+      motion.x() = std::abs(0.5 * (box.x + box.x2()) - 0.5 * (p.x + p.x2())) +
+                   std::max(0.0, 0.5 * (box.width - p.width));
+      motion.y() = std::abs(0.5 * (box.y + box.y2()) - 0.5 * (p.y + p.y2())) +
+                   std::max(0.0, 0.5 * (box.height - p.height));
+    }
+    last->track_box = box;
+    last->track_stamp_s = it->second.stamp_s;
+    last->track_motion_px = motion;
+    last->next_window = TrackingWindow(box, motion, image.width, image.height);
+  }
+  request();
   Value v = Value::Map();
   if (last->blob) v.Set("blob", BlobToValue(*last->blob));
   if (last->quad) {
@@ -47,6 +128,10 @@ void Look(StageContext& ctx, const Observation& obs, const std::string& camera, 
     v.Set("quad", corners);
   }
   if (!f.message.empty()) v.Set("message", f.message);
+  if (image.windowed()) {
+    const ImageRect w = image.ValidRect();
+    v.Set("window", Value::List({Value(int64_t(w.x)), Value(int64_t(w.y)), Value(int64_t(w.width)), Value(int64_t(w.height))}));
+  }
   ctx.features().Set(camera, v);
 }
 

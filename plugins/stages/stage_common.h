@@ -29,10 +29,41 @@ struct Sighting {
   std::optional<Quad> quad;
   double stamp_s = -1;     // stamp of the frame the sighting comes from
   bool updated = false;    // a fresh frame was processed this cycle
+
+  // Tracking window (perception.camera_windows, see Look): the region the next
+  // frame of this camera needs, nullopt = the whole image (nothing found yet,
+  // target lost, or a detection cut by the last window).
+  std::optional<ImageRect> next_window;
+  bool clipped = false;              // the last frame was dropped: a detection touched the window's edge
+  ImageRect track_box;               // bounding box of the detections (px) ...
+  double track_stamp_s = -1;         // ... in the frame of this stamp
+  Eigen::Vector2d track_motion_px = Eigen::Vector2d::Zero();  // box centre / half-size change per frame
 };
+
+// Tracking-window geometry (tunable for tests): a window is the detections'
+// bounding box grown by max(kWindowMinMarginPx, kWindowMarginFraction · its
+// larger side) plus kWindowMotionGain times the box's motion over the last frame
+// interval; whole frame when that covers more than kWindowMaxFraction of the image.
+constexpr int kWindowMinMarginPx = 24;
+constexpr double kWindowMarginFraction = 0.15;
+constexpr double kWindowMotionGain = 1.5;
+constexpr double kWindowMaxFraction = 0.6;
+
+// The next frame's window after a detection of `box` (px) in a width x height
+// image, with `motion_px` the per-frame change (centre shift, half-size growth).
+std::optional<ImageRect> TrackingWindow(const ImageRect& box, const Eigen::Vector2d& motion_px, int width, int height);
 
 // Runs `detector` on camera `name` when its frame is fresh. Reports features
 // into ctx.features()[name]. Returns the sighting (kept in `last`).
+//
+// Tracking windows: every call requests the camera from the engine
+// (StageContext::RequestCamera) with `last->next_window`. After a detection the
+// window is the accepted detections' box with a margin (TrackingWindow); with
+// nothing accepted it is the whole frame. A windowed frame in which an accepted
+// detection touches the window's inner edge (something cut by the window) is
+// not used: the sighting keeps its previous content, `clipped` is set and the
+// next frame is whole. So a detection inside the window is exactly the one a
+// whole frame gives (the detectors scan only Image::ValidRect()).
 void Look(StageContext& ctx, const Observation& obs, const std::string& camera, FeatureDetector& detector,
           double min_area_px, Sighting* last);
 

@@ -88,14 +88,25 @@ class PreciseAlignStage final : public StageController {
   // docs/algorithms.md, "Precise alignment").
   static Twist CameraTwist(const Eigen::Vector4d& e, const Eigen::Vector4d& gains, double depth_mm, double fx,
                            double fy);
+  // Tilt extension (ours): camera angular velocity ω = gain · (n* × n) that turns
+  // the mark normal n (camera frame, unit) onto n*; and the angle between them.
+  static Eigen::Vector3d TiltRate(const Eigen::Vector3d& n_star, const Eigen::Vector3d& n, double gain);
+  static double TiltError(const Eigen::Vector3d& n_star, const Eigen::Vector3d& n);
 
  private:
+  void UpdateNormal(StageContext& ctx, const Observation& obs, int arm);
   Value p_;
   std::array<Sighting, 2> wrist_;
   std::array<Eigen::Vector4d, 2> f_star_;
   std::array<double, 2> last_seen_s_ = {-1, -1};
   std::array<int, 2> ok_cycles_ = {0, 0};
   std::array<std::optional<Twist>, 2> last_twist_;
+  // Tilt control: n* per arm, the filtered normal and mark centre (camera frame).
+  std::array<Eigen::Vector3d, 2> n_star_ = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ()};
+  std::array<std::optional<Eigen::Vector3d>, 2> normal_;
+  std::array<Eigen::Vector3d, 2> p_mark_ = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::array<double, 2> tilt_stamp_s_ = {-1, -1};
+  std::array<std::optional<Transform>, 2> last_T_cam_mark_;
 };
 
 // 5. grasp — advance until contact (force sensor), close, turn the valve with a
@@ -108,6 +119,21 @@ class GraspStage final : public StageController {
   void Enter(StageContext& ctx) override;
   StageOutput Step(StageContext& ctx, const Observation& obs) override;
 
+  // The turning law (hybrid force/position, base frame): hand at p_hand, force F
+  // and torque tau ON the hand (base frame, N and N·mm), valve axis through c
+  // along a (unit, out of the face), turning rate w (rad/s). Position control
+  // along the tangent a × (p − c); admittance along F off the tangent and along
+  // tau off the axis; tangential yield beyond turn_force_n.
+  struct TurnGains {
+    double force_gain = 1.5;    // mm/s per N
+    double torque_gain = 2e-4;  // rad/s per N·mm
+    double turn_force_n = 15;
+    bool compliant = true;
+    static TurnGains FromParams(const Value& p);
+  };
+  static Twist TurnTwist(const Eigen::Vector3d& p_hand, const Eigen::Vector3d& F, const Eigen::Vector3d& tau,
+                         const Eigen::Vector3d& c, const Eigen::Vector3d& a, double w, const TurnGains& g);
+
  private:
   enum class Mode { kAdvance, kClose, kTurn };
   Value p_;
@@ -117,6 +143,7 @@ class GraspStage final : public StageController {
   std::array<Eigen::Vector3d, 2> start_p_;
   std::array<Eigen::Vector3d, 2> turn_start_p_;
   Transform T_base_valve_ = Transform::Identity();
+  std::string axis_source_;
   double turned_rad_ = 0;
 };
 

@@ -13,9 +13,9 @@ VGRASP_PLUGIN("stages", "1.0.0", "The five stages of the approach-to-grasp task 
   plugin.Add<StageController>("coarse_align", "body alignment (eq. 43) then arm PBVS to the pre-grasp pose (eq. 44)",
                               CoarseAlignStage::Schema(),
                               [](const Value& p) { return std::make_unique<CoarseAlignStage>(p); });
-  plugin.Add<StageController>("precise_align", "IBVS on the wrist camera's green mark, f = (u, v, s, θ) (eq. 45–46)",
+  plugin.Add<StageController>("precise_align", "IBVS on the wrist camera's green mark, f = (u, v, s, θ) (eq. 45–46), plus its plane normal (tilt control)",
                               PreciseAlignStage::Schema(),
                               [](const Value& p) { return std::make_unique<PreciseAlignStage>(p); });
-  plugin.Add<StageController>("grasp", "force-guided contact, close the gripper, turn the valve (hybrid force/position)",
+  plugin.Add<StageController>("grasp", "force-guided contact, close the gripper, turn the valve (hybrid force/position, compliant)",
                               GraspStage::Schema(), [](const Value& p) { return std::make_unique<GraspStage>(p); });
 }

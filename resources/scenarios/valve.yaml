@@ -193,6 +193,10 @@ task:
       controller: search
       timeout_s: 120
       params: {detector_params: {color: red}}
+      # Look-then-move: while nothing red is seen, a head frame every 0.2 s is enough
+      # (the pan moves 0.1 rad between looks, a tenth of the field of view); once
+      # something is seen the cameras run at their own rate with tracking windows.
+      unseen_camera_rate_hz: {head_left: 5, head_right: 5}
     - name: approach
       controller: approach
       timeout_s: 90
@@ -207,19 +211,31 @@ task:
       params:
         quad_detector_params: {color: red}
         wrist_detector_params: {color: green}
-        standoff_mm: 620
+        standoff_mm: 580           # 620 before: the descending hand's elbow straightened at 20–35° of turn
     - name: precise_align
       controller: precise_align
       timeout_s: 60
       fallback: coarse_align       # wrist mark lost → coarse alignment again
       max_retries: 3
+      # eq. 45–46 plus our tilt control (tilt_control: true by default: the mark
+      # normal in the wrist camera servoed to f*.normal_in_cam); tilt_control:
+      # false = the chapter's 4-DOF law exactly.
       params: {detector_params: {color: green}}
     - name: grasp
       controller: grasp
       timeout_s: 60
-      params: {turn_angle_deg: 15, max_advance_mm: 110}
+      # Compliant turn about the axis re-anchored on the hands (defaults). 30°:
+      # larger turns run into the arms' reach, not the force limit — at the 580 mm
+      # standoff 45° fails in 2/20 trials at 43–44° (the descending hand's elbow
+      # straightens), 60° at 52°; 30° passed 100/100 trials (docs/benchmarks.md,
+      # "Alignment with wrist-camera tilt control"; docs/algorithms.md, "Turn angle").
+      params: {turn_angle_deg: 30, max_advance_mm: 110}
   # Desired wrist features f* = (u, v, s, θ) of the green marks at the taught
-  # pre-grasp poses (teach-by-showing: `vgrasp teach --out f_star.yaml`).
+  # pre-grasp poses, and the mark's unit plane normal in the wrist camera
+  # (normal_in_cam, for precise_align's tilt control) — teach-by-showing:
+  # `vgrasp teach --out f_star.yaml` (docs/formats.md, "f* file"). Taught with
+  # the 620 mm standoff; re-teaching at 580 mm (same hand pose relative to the
+  # valve) reproduces it within 0.01 px and 0.05° (render noise).
   f_star:
-    left: {u: 303.78, v: 239.98, s: 12662, theta_rad: 1.57075}
-    right: {u: 303.78, v: 240.02, s: 12661, theta_rad: 1.57077}
+    left: {u: 303.78, v: 239.98, s: 12662, theta_rad: 1.57075, normal_in_cam: [-0.275042, -0.000472, 0.961432]}
+    right: {u: 303.78, v: 240.02, s: 12661, theta_rad: 1.57077, normal_in_cam: [-0.276734, -0.000062, 0.960947]}

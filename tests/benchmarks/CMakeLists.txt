@@ -23,3 +23,20 @@ foreach(src ${VGRASP_BENCH_SOURCES})
   get_filename_component(stem "${src}" NAME_WE)
   vgrasp_add_benchmark(${stem} SOURCES "${src}" LINK ${OpenCV_LIBS} Ceres::ceres)
 endforeach()
+
+# Optional peer for bench_head_eye: ViSP's vpHandEyeCalibration (Debian
+# `libvisp-dev`). Used when found; nothing else needs or looks for it. Found
+# inside a function: VISPConfig.cmake appends to CMAKE_CXX_FLAGS (-fopenmp,
+# -fPIC), which must not leak into the other benchmarks.
+function(vgrasp_bench_head_eye_visp)
+  find_package(VISP QUIET COMPONENTS visp_vision)
+  if(VISP_FOUND)
+    target_compile_definitions(bench_head_eye PRIVATE VGRASP_HAVE_VISP=1)
+    target_include_directories(bench_head_eye SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+    target_link_libraries(bench_head_eye PRIVATE ${VISP_LIBRARIES})
+    message(STATUS "bench_head_eye: ViSP ${VISP_VERSION} found, vpHandEyeCalibration is compared")
+  endif()
+endfunction()
+if(TARGET bench_head_eye)
+  vgrasp_bench_head_eye_visp()
+endif()

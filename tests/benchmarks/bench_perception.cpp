@@ -7,8 +7,11 @@
 //     each estimator's results;
 //  3. speed (Google Benchmark): detection + pose for one 768x576 stereo pair, and
 //     an OpenCV-only pipeline (inRange + findContours + approxPolyDP + solvePnP).
-// Images are TEST-FIXTURE renders (tests/perception/perception_fixtures.h: ray
-// cast through the chapter's lens, blur 0.7 px, Gaussian noise, clutter).
+// Images are SIMULATOR renders (plugins/sim renderer: ray cast through the
+// chapter's radial2 cameras, 16-sample box-filter anti-aliasing at edges,
+// Lambertian shading, Gaussian sensor noise): a red mark stuck on a textured grey
+// board, a textured wall behind, green / blue / grey clutter. The cameras are the
+// camera_models plugin's radial2 with the chapter's Table 1 values and eq. 47 rig.
 // Run: bench/bench_perception [--quick] [--no-accuracy] [benchmark flags]
 #include <benchmark/benchmark.h>
 
@@ -20,7 +23,7 @@
 #include <cstring>
 #include <random>
 
-#include "perception/perception_fixtures.h"
+#include "perception/sim_stereo.h"
 #include "vgrasp/math/statistics.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/perception/feature_detector.h"
@@ -38,33 +41,22 @@ Registry& Reg() {
   static Registry* r = [] {
     auto* x = new Registry();
     x->LoadFile(std::string(VGRASP_PLUGIN_DIR) + "/perception.so");
+    x->LoadFile(std::string(VGRASP_PLUGIN_DIR) + "/camera_models.so");
     return x;
   }();
   return *r;
 }
 
-struct Rig {
-  std::unique_ptr<CameraModel> left = ChapterLeft(), right = ChapterRight();
-  Transform T_rl = ChapterTRightLeft();
-};
+using Rig = SimRig;
+using Pair = SimPair;
 
-struct Pair {
-  cv::Mat left, right;
-};
+Rig& TheRig() {
+  static Rig r(Reg());
+  return r;
+}
 
 Pair RenderPair(const Rig& rig, const Transform& T, double w, double h, double noise, unsigned seed) {
-  SceneSpec sl, sr;
-  MarkSpec m;
-  m.T_cam_rect = T;
-  m.width_mm = w;
-  m.height_mm = h;
-  sl.marks = {m};
-  m.T_cam_rect = rig.T_rl * T;
-  sr.marks = {m};
-  sl.noise_sigma = sr.noise_sigma = noise;
-  sl.seed = seed;
-  sr.seed = seed + 100000;
-  return {RenderMarkScene(*rig.left, sl), RenderMarkScene(*rig.right, sr)};
+  return RenderSimPair(rig, T, w, h, noise, seed);
 }
 
 double CornerRms(const Quad& q, const std::array<Eigen::Vector2d, 4>& truth) {
@@ -78,23 +70,25 @@ double CornerRms(const Quad& q, const std::array<Eigen::Vector2d, 4>& truth) {
 }
 
 void AccuracyTable(bool quick) {
-  Rig rig;
-  auto det = Reg().Create<FeatureDetector>("rect_vertices");
+  const Rig& rig = TheRig();
+  Value dp = Value::Map();
+  if (std::getenv("BENCH_EDGE_WINDOW")) dp.Set("edge_window_px", std::atof(std::getenv("BENCH_EDGE_WINDOW")));
+  auto det = Reg().Create<FeatureDetector>("rect_vertices", dp);
   std::vector<std::unique_ptr<PoseEstimator>> est;
   for (const char* n : kEstimators) est.push_back(Reg().Create<PoseEstimator>(n));
-  const int trials = quick ? 6 : 20;
+  const int trials = quick ? 6 : 50;
   std::printf("\n## Accuracy (%d random poses per row: any tilt axis, roll ±10°, centre within ±4%% of the distance)\n", trials);
   std::printf("rotation error deg: median / p90; translation error mm: median / p90; CRB = RMS bound of the\n"
               "stereo corner model at the measured corner noise σc (px). Failures counted in 'fail'.\n\n");
-  std::printf("| size | dist mm | tilt° | noise | σc px | fail |");
+  std::printf("| size | dist mm | tilt° | noise | σc px | bias px | fail |");
   for (const char* n : kEstimators) std::printf(" %s rot | %s mm |", n, n);
   std::printf(" CRB rot | CRB mm | stereo/CRB rot | stereo/CRB mm |\n|");
-  for (int i = 0; i < 6 + 2 * 4 + 4; ++i) std::printf("---|");
+  for (int i = 0; i < 7 + 2 * 4 + 4; ++i) std::printf("---|");
   std::printf("\n");
   const std::vector<std::pair<double, double>> sizes = {{100, 100}, {140, 100}};
   const std::vector<double> dists = quick ? std::vector<double>{500, 2000} : std::vector<double>{500, 1000, 1500, 2000};
   const std::vector<double> tilts = quick ? std::vector<double>{0, 60} : std::vector<double>{0, 30, 60};
-  const std::vector<double> noises = quick ? std::vector<double>{2} : std::vector<double>{2, 8};
+  const std::vector<double> noises = std::vector<double>{2, 8};
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> U(-1, 1);
   for (const auto& [w, h] : sizes)
@@ -103,7 +97,7 @@ void AccuracyTable(bool quick) {
         for (double noise : noises) {
           std::vector<std::vector<double>> rot(4), pos(4);
           std::vector<double> crb_rot, crb_pos, stereo_rms_r, stereo_rms_p;
-          double corner_ss = 0;
+          double corner_ss = 0, outward = 0;
           int corner_n = 0, fail = 0;
           std::vector<Transform> truths;
           std::vector<RectangleObservation> observations;
@@ -113,8 +107,8 @@ void AccuracyTable(bool quick) {
             const Transform T = MarkPose(dist, RadFromDeg(tilt), M_PI * U(rng), RadFromDeg(10) * U(rng),
                                          {46 + 0.04 * dist * U(rng), 0.04 * dist * U(rng)});
             const Pair p = RenderPair(rig, T, w, h, noise, 1000 + k);
-            const Features fl = det->Detect(ToImage(p.left), rig.left.get());
-            const Features fr = det->Detect(ToImage(p.right), rig.right.get());
+            const Features fl = det->Detect(p.left_img, rig.left.get());
+            const Features fr = det->Detect(p.right_img, rig.right.get());
             if (fl.quads.empty() || fr.quads.empty()) {
               ++fail;
               continue;
@@ -122,6 +116,8 @@ void AccuracyTable(bool quick) {
             corner_ss += CornerRms(fl.quads[0], TrueCorners(*rig.left, T, w, h)) +
                          CornerRms(fr.quads[0], TrueCorners(*rig.right, rig.T_rl * T, w, h));
             corner_n += 16;  // 8 corners x 2 coordinates
+            outward += OutwardOffset(fl.quads[0], TrueCorners(*rig.left, T, w, h)) +
+                       OutwardOffset(fr.quads[0], TrueCorners(*rig.right, rig.T_rl * T, w, h));
             RectangleObservation obs;
             obs.width_mm = w;
             obs.height_mm = h;
@@ -145,6 +141,32 @@ void AccuracyTable(bool quick) {
               const PoseDifference d = CompareRectanglePoses(truths[k], r.T_cam_rect, w, h);
               rot[e].push_back(DegFromRad(d.rotation_rad));
               pos[e].push_back(d.translation_mm);
+              if (e == 3 && std::getenv("BENCH_DUMP")) {
+                Value pv = Value::Map();
+                pv.Set("refine_edges", false);
+                static auto corner_only = Reg().Create<PoseEstimator>("shape_constraint_stereo", pv);
+                const PoseEstimate rc = corner_only->Estimate(observations[k]);
+                const PoseDifference dc = CompareRectanglePoses(truths[k], rc.T_cam_rect, w, h);
+                const Matrix6d C1 = CornerPoseCovariance(truths[k], w, h, *rig.left, rig.right.get(), &rig.T_rl, sigma_c);
+                std::printf("   trial %zu: edges %.3f deg %.3f mm | corners %.3f deg %.3f mm | crb %.3f deg | flags",
+                            k, DegFromRad(d.rotation_rad), d.translation_mm, DegFromRad(dc.rotation_rad),
+                            dc.translation_mm, DegFromRad(std::sqrt(C1.block<3, 3>(3, 3).trace())));
+                for (const auto& f : r.flags) std::printf(" %s", f.c_str());
+                std::printf(" | edge rms %.3f %.3f | corner err", observations[k].left_quad->edge_rms_px, observations[k].right_quad->edge_rms_px);
+                const auto tl = TrueCorners(*rig.left, truths[k], w, h);
+                const auto tr = TrueCorners(*rig.right, rig.T_rl * truths[k], w, h);
+                for (int side = 0; side < 2; ++side) {
+                  const Quad& q = side ? *observations[k].right_quad : *observations[k].left_quad;
+                  const auto& t = side ? tr : tl;
+                  for (int i = 0; i < 4; ++i) {
+                    double dm = 1e9;
+                    for (int j = 0; j < 4; ++j) dm = std::min(dm, (q.corners[i] - t[j]).norm());
+                    std::printf(" %.3f", dm);
+                  }
+                  std::printf(" |");
+                }
+                std::printf("\n");
+              }
             }
             const Matrix6d C = CornerPoseCovariance(truths[k], w, h, *rig.left, rig.right.get(), &rig.T_rl, sigma_c);
             crb_rot.push_back(DegFromRad(std::sqrt(C.block<3, 3>(3, 3).trace())));
@@ -155,18 +177,19 @@ void AccuracyTable(bool quick) {
             for (double x : v) s += x * x;
             return v.empty() ? NAN : std::sqrt(s / v.size());
           };
-          std::printf("| %gx%g | %g | %g | %g | %.3f | %d |", w, h, dist, tilt, noise, sigma_c, fail);
+          std::printf("| %gx%g | %g | %g | %g | %.3f | %+.4f | %d |", w, h, dist, tilt, noise, sigma_c,
+                      corner_n ? outward / (corner_n / 8) : NAN, fail);
           for (int e = 0; e < 4; ++e)
-            std::printf(" %.3f / %.3f | %.2f / %.2f |", Quantile(rot[e], 0.5), Quantile(rot[e], 0.9),
+            std::printf(" %.3f / %.3f | %.3f / %.3f |", Quantile(rot[e], 0.5), Quantile(rot[e], 0.9),
                         Quantile(pos[e], 0.5), Quantile(pos[e], 0.9));
           const double cr = rms(crb_rot), cp = rms(crb_pos);
-          std::printf(" %.3f | %.2f | %.2f | %.2f |\n", cr, cp, rms(rot[3]) / cr, rms(pos[3]) / cp);
+          std::printf(" %.3f | %.3f | %.2f | %.2f |\n", cr, cp, rms(rot[3]) / cr, rms(pos[3]) / cp);
           std::fflush(stdout);
         }
 }
 
 void Table3(bool quick) {
-  Rig rig;
+  const Rig& rig = TheRig();
   auto det = Reg().Create<FeatureDetector>("rect_vertices");
   const Transform T = MarkPose(900, RadFromDeg(20), RadFromDeg(30), RadFromDeg(5), {20, -15});
   const int reps = quick ? 20 : 100;
@@ -179,8 +202,8 @@ void Table3(bool quick) {
   std::vector<RectangleObservation> obs;
   for (int k = 0; k < reps; ++k) {
     const Pair p = RenderPair(rig, T, 100, 100, 4, 5000 + k);
-    const Features fl = det->Detect(ToImage(p.left), rig.left.get());
-    const Features fr = det->Detect(ToImage(p.right), rig.right.get());
+    const Features fl = det->Detect(p.left_img, rig.left.get());
+    const Features fr = det->Detect(p.right_img, rig.right.get());
     if (fl.quads.empty() || fr.quads.empty()) continue;
     RectangleObservation o;
     o.left = rig.left.get();
@@ -224,16 +247,67 @@ void Table3(bool quick) {
   std::fflush(stdout);
 }
 
+
+// Diagnostic (--diag): axis-aligned fronto-parallel square, noise 8; compares
+// the detector's left-edge position with a plain row-wise area crossing on the
+// raw colour score around the true edge.
+void Diag() {
+  const Rig& rig = TheRig();
+  Value dp = Value::Map();
+  if (std::getenv("BENCH_EDGE_WINDOW")) dp.Set("edge_window_px", std::atof(std::getenv("BENCH_EDGE_WINDOW")));
+  auto det = Reg().Create<FeatureDetector>("rect_vertices", dp);
+  for (double noise : {0.0, 8.0}) {
+    double det_off = 0, raw_off = 0;
+    int n = 0;
+    for (int k = 0; k < 30; ++k) {
+      const Transform T = MarkPose(500, 0, 0, 0, {0.3 * k, 0.17 * k});
+      const Pair p = RenderPair(rig, T, 100, 100, noise, 300 + k);
+      const Features f = det->Detect(p.left_img, rig.left.get());
+      if (f.quads.empty()) continue;
+      const auto tc = TrueCorners(*rig.left, T, 100, 100);
+      det_off += OutwardOffset(f.quads[0], tc);
+      // raw: left edge, rows between the corners, score R - (G+B)/2
+      const int v0 = static_cast<int>(std::min(tc[0].y(), tc[1].y())) + 15;
+      const int v1 = static_cast<int>(std::max(tc[2].y(), tc[3].y())) - 15;
+      double acc = 0;
+      int m = 0;
+      for (int v = v0; v < v1; ++v) {
+        // true edge column at this row: interpolate between the two left corners
+        Eigen::Vector2d a = tc[0], b = tc[3];
+        for (int i = 0; i < 4; ++i)
+          for (int j = 0; j < 4; ++j)
+            if (i != j && tc[i].x() + tc[j].x() < a.x() + b.x() && std::abs(tc[i].y() - tc[j].y()) > 20) a = tc[i], b = tc[j];
+        const double ue = a.x() + (v - a.y()) / (b.y() - a.y()) * (b.x() - a.x());
+        const int u0 = static_cast<int>(std::round(ue)) - 4, u1 = u0 + 8;  // u0 outside, u1 inside
+        auto S = [&](int u) {
+          const uint8_t* px = p.left.ptr<uint8_t>(v) + 3 * u;
+          return px[2] - 0.5 * (px[0] + px[1]);
+        };
+        const double B = (S(u0) + S(u0 + 1)) / 2, A = (S(u1) + S(u1 - 1)) / 2;
+        double sum = 0;
+        for (int u = u0; u <= u1; ++u) sum += (S(u) - B) / (A - B);
+        const double edge = u1 + 0.5 - sum;  // inside is to the right
+        acc += ue - edge;                     // > 0: found edge right of the truth = inward
+        ++m;
+      }
+      raw_off -= acc / m;  // outward positive
+      ++n;
+    }
+    std::printf("noise %g: detector mean outward corner offset %+.4f px; raw row-wise left-edge outward offset %+.4f px\n",
+                noise, det_off / n, raw_off / n);
+  }
+}
+
 // ---- speed ----
 struct SpeedFixture {
-  Rig rig;
+  const Rig& rig = TheRig();
   Image left, right;
   cv::Mat left_mat, right_mat;
   Transform T = MarkPose(900, RadFromDeg(25), RadFromDeg(30), RadFromDeg(5), {20, -10});
   SpeedFixture() {
     const Pair p = RenderPair(rig, T, 100, 100, 2, 77);
-    left_mat = p.left;
-    right_mat = p.right;
+    left_mat = p.left.clone();
+    right_mat = p.right.clone();
     left = ToImage(p.left);
     right = ToImage(p.right);
   }
@@ -302,8 +376,10 @@ void BM_OpenCvOnlyStereoPair(benchmark::State& st) {
   const auto model = RectangleCorners(100, 100);
   std::vector<cv::Point3d> obj;
   for (const auto& X : model) obj.emplace_back(X.x(), X.y(), 0);
+  // Buffers reused across calls (as a camera loop would), so the timing is not
+  // the VM's page-fault cost of fresh 1.3 MB images.
+  cv::Mat hsv, a, b, mask;
   auto one = [&](const cv::Mat& bgr, const CameraModel& cam) {
-    cv::Mat hsv, a, b, mask;
     cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
     cv::inRange(hsv, cv::Scalar(170, 90, 50), cv::Scalar(180, 255, 255), a);
     cv::inRange(hsv, cv::Scalar(0, 90, 50), cv::Scalar(10, 255, 255), b);
@@ -343,10 +419,15 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--no-accuracy")) accuracy = false;
+    else if (!std::strcmp(argv[i], "--diag")) {
+      vgrasp::Diag();
+      return 0;
+    }
     else rest.push_back(argv[i]);
   }
   int n = static_cast<int>(rest.size());
   benchmark::Initialize(&n, rest.data());
+  vgrasp::Speed();  // ray tables and renders outside every timed region
   benchmark::RunSpecifiedBenchmarks();
   if (accuracy) {
     vgrasp::Table3(quick);

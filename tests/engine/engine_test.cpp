@@ -299,9 +299,13 @@ TEST(Engine, TellsTheBackendWhichCamerasEachStageNeeds) {
 - {name: b, controller: fake, params: {duration_s: 0.1, camera: wrist_right}}
 )");
   rig.engine->Run();
-  ASSERT_EQ(rig.backend->active_cameras.size(), 2u);
-  EXPECT_EQ(rig.backend->active_cameras[0], std::vector<std::string>{"head_left"});
-  EXPECT_EQ(rig.backend->active_cameras[1], std::vector<std::string>{"wrist_right"});
+  // With camera windows (the default) the first stage's cameras are also set
+  // once before the very first observation.
+  const auto& ac = rig.backend->active_cameras;
+  ASSERT_EQ(ac.size(), 3u);
+  EXPECT_EQ(ac[0], std::vector<std::string>{"head_left"});
+  EXPECT_EQ(ac[1], std::vector<std::string>{"head_left"});
+  EXPECT_EQ(ac[2], std::vector<std::string>{"wrist_right"});
 }
 
 TEST(ResolveHandTwist, ReproducesTheTwistAwayFromSingularities) {

@@ -75,6 +75,7 @@ TEST(HeadEyeCli, JsonHoldsTheResultAsFourRowsInMm) {
   EXPECT_LT(DegFromRad(d.rotation_rad), 1e-6);
   EXPECT_EQ(out.At("method").AsString(), "refined");
   EXPECT_EQ(out.At("residuals").size(), data.samples.size());
+  EXPECT_EQ(out.At("residuals")[0].At("rotation_error_deg").size(), 3u);
   EXPECT_TRUE(out.At("diagnostics").Has("min_axis_angle_deg"));
   EXPECT_TRUE(out.At("diagnostics").Has("rotation_condition"));
   EXPECT_EQ(out.At("spread_mm").size(), 3u);
@@ -271,6 +272,214 @@ TEST(HeadEyeCli, UnknownSetupInFileIsAConfigError) {
   EXPECT_NE(r.err.find("unknown setup \"sideways\""), std::string::npos) << r.err;
 }
 
+// --- Documented input errors not covered above -------------------------------
+
+TEST(HeadEyeCli, BottomRowMustBe0001) {
+  TempDir dir;
+  std::string text = DatasetText(testing::MakeSyntheticHeadEye({}).samples);
+  const size_t at = text.rfind("[0, 0, 0, 1]");
+  text.replace(at, 12, "[0, 0, 1, 1]");
+  Write(dir / "d.yaml", text);
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml")));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("bottom row must be [0, 0, 0, 1]"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, MissingSamplesIsAConfigError) {
+  TempDir dir;
+  Write(dir / "d.yaml", "units: mm\n");
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml")));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("missing `samples`"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, SampleWithoutBothMatricesIsAConfigError) {
+  TempDir dir;
+  Write(dir / "d.yaml", "units: mm\nsamples:\n  - T_base_head: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]\n");
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml")));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("each sample needs T_base_head and T_cam_pattern"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, NotAMapIsAConfigError) {
+  TempDir dir;
+  Write(dir / "d.yaml", "- 1\n- 2\n");
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml")));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("expected a map with `units` and `samples`"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, CamodocalFileWithoutFrameCountIsAConfigError) {
+  TempDir dir;
+  Write(dir / "c.yml", "%YAML:1.0\nsomething: 1\n");
+  const auto r = RunCli(Calibrate("--data " + (dir / "c.yml") + " --format camodocal"));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("expected an OpenCV FileStorage file with frameCount"), std::string::npos) << r.err;
+}
+
+// ViSP pose-vector folders written here (our own numbers, not ViSP's files).
+void WritePoseVector(const std::string& path, const Eigen::Matrix<double, 6, 1>& p) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "rows: 6\ncols: 1\ndata:\n";
+  for (int k = 0; k < 6; ++k) s << "  - [" << p[k] << "]\n";
+  Write(path, s.str());
+}
+
+Eigen::Matrix<double, 6, 1> PoseVector(const Transform& T_mm) {
+  Eigen::Matrix<double, 6, 1> p;
+  p << T_mm.translation() / 1000, AxisAngleFromRotation(T_mm.rotation());
+  return p;
+}
+
+TEST(HeadEyeCli, VispFolderRobotPoseWithoutCameraPoseIsBadInput) {
+  TempDir dir;
+  const auto data = testing::MakeSyntheticHeadEye({});
+  for (int i = 0; i < 5; ++i) {
+    WritePoseVector(dir / ("pose_fPe_" + std::to_string(i + 1) + ".yaml"), PoseVector(data.samples[i].T_base_head));
+    if (i != 3)
+      WritePoseVector(dir / ("pose_cPo_" + std::to_string(i + 1) + ".yaml"), PoseVector(data.samples[i].T_cam_pattern));
+  }
+  auto r = RunCli(Calibrate("--data " + dir.path().string() + " --format visp"));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("robot pose 4 has no matching cPo file"), std::string::npos) << r.err;
+  // With the missing file the folder calibrates (metres in, the truth out in mm).
+  WritePoseVector(dir / "pose_cPo_4.yaml", PoseVector(data.samples[3].T_cam_pattern));
+  r = RunCli(Calibrate("--data " + dir.path().string() + " --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_LT(ComparePoses(data.T_head_cam, JsonTransform(ParseJson(r.out).At("T_head_cam"))).translation_mm, 1e-6);
+}
+
+TEST(HeadEyeCli, VispPoseVectorOfWrongLengthIsAConfigError) {
+  TempDir dir;
+  Write(dir / "pose_fPe_1.yaml", "rows: 5\ncols: 1\ndata:\n  - [0]\n  - [0]\n  - [0]\n  - [0]\n  - [0]\n");
+  Write(dir / "pose_cPo_1.yaml", "rows: 6\ncols: 1\ndata:\n  - [0]\n  - [0]\n  - [1]\n  - [0]\n  - [0]\n  - [0]\n");
+  const auto r = RunCli(Calibrate("--data " + dir.path().string() + " --format visp"));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("expected a pose vector of 6 numbers"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, VispFormatOnAFolderWithoutPosesIsBadInput) {
+  TempDir dir;
+  Write(dir / "readme.txt", "nothing here");
+  const auto r = RunCli(Calibrate("--data " + dir.path().string() + " --format visp"));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("a ViSP data folder needs pose_fPe_N.yaml"), std::string::npos) << r.err;
+}
+
+// Image folders (ViSP's eye-in-hand layout: images, robot poses, intrinsics,
+// board description; the CLI measures the chessboard itself). Written here:
+// a blank 64x48 PGM image has no chessboard.
+struct ImageFolder {
+  bool xml = true, board = true, px = true;
+  std::string board_text = "Chessboard\n9 x 6\nsquare size: 0.0236 m\n";
+  std::string image = "blank";  // blank | garbage
+};
+
+void WriteImageFolder(const std::string& dir, const ImageFolder& f) {
+  if (f.xml)
+    Write(dir + "/test_camera.xml", std::string("<?xml version=\"1.0\"?>\n<root><camera><model>") +
+                                        (f.px ? "<px>600</px>" : "") +
+                                        "<py>600</py><u0>32</u0><v0>24</v0></model></camera></root>\n");
+  if (f.board) Write(dir + "/chessboard-data.txt", f.board_text);
+  {
+    std::ofstream img(dir + "/test_image-1.pgm", std::ios::binary);
+    if (f.image == "blank") {
+      img << "P5\n64 48\n255\n" << std::string(64 * 48, static_cast<char>(128));
+    } else {
+      img << "this is not an image";
+    }
+  }
+  Eigen::Matrix<double, 6, 1> p;
+  p << 0.3, 0, 0.4, 3.0, 0, 0;
+  WritePoseVector(dir + "/test_pose_rPe_1.yaml", p);
+}
+
+TEST(HeadEyeCli, ImageFolderChessboardNotFoundIsExit5) {
+  TempDir dir;
+  WriteImageFolder(dir.path(), {});
+  const auto r = RunCli(Calibrate("--data " + dir.path().string()));
+  EXPECT_EQ(r.exit_code, 5);
+  EXPECT_NE(r.err.find("chessboard 9x6 not found"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("test_image-1.pgm"), std::string::npos) << r.err;  // the image is named
+}
+
+TEST(HeadEyeCli, ImageFolderUnreadableImageIsBadInput) {
+  TempDir dir;
+  ImageFolder f;
+  f.image = "garbage";
+  WriteImageFolder(dir.path(), f);
+  const auto r = RunCli(Calibrate("--data " + dir.path().string()));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("cannot read image"), std::string::npos) << r.err;
+}
+
+TEST(HeadEyeCli, ImageFolderWithoutIntrinsicsOrBoardIsBadInput) {
+  for (int which = 0; which < 2; ++which) {
+    TempDir dir;
+    ImageFolder f;
+    (which == 0 ? f.xml : f.board) = false;
+    WriteImageFolder(dir.path(), f);
+    const auto r = RunCli(Calibrate("--data " + dir.path().string()));
+    EXPECT_EQ(r.exit_code, 4) << which;
+    EXPECT_NE(r.err.find("an image folder needs *camera.xml"), std::string::npos) << r.err;
+  }
+}
+
+TEST(HeadEyeCli, ImageFolderBadIntrinsicsOrBoardTextIsBadInput) {
+  {
+    TempDir dir;
+    ImageFolder f;
+    f.px = false;
+    WriteImageFolder(dir.path(), f);
+    const auto r = RunCli(Calibrate("--data " + dir.path().string()));
+    EXPECT_EQ(r.exit_code, 4);
+    EXPECT_NE(r.err.find("camera file has no <px>"), std::string::npos) << r.err;
+  }
+  {
+    TempDir dir;
+    ImageFolder f;
+    f.board_text = "Chessboard\nsquare size: 0.0236 m\n";
+    WriteImageFolder(dir.path(), f);
+    const auto r = RunCli(Calibrate("--data " + dir.path().string()));
+    EXPECT_EQ(r.exit_code, 4);
+    EXPECT_NE(r.err.find("expected \"W x H\" inner corners"), std::string::npos) << r.err;
+  }
+  {
+    TempDir dir;
+    ImageFolder f;
+    f.board_text = "Chessboard\n9 x 6\n";
+    WriteImageFolder(dir.path(), f);
+    const auto r = RunCli(Calibrate("--data " + dir.path().string()));
+    EXPECT_EQ(r.exit_code, 4);
+    EXPECT_NE(r.err.find("expected \"square size: S m\""), std::string::npos) << r.err;
+  }
+}
+
+TEST(HeadEyeCli, UnknownFormatOrSetupOptionIsAUsageError) {
+  TempDir dir;
+  Write(dir / "d.yaml", DatasetText(testing::MakeSyntheticHeadEye({}).samples));
+  EXPECT_EQ(RunCli(Calibrate("--data " + (dir / "d.yaml") + " --format excel")).exit_code, 2);
+  EXPECT_EQ(RunCli(Calibrate("--data " + (dir / "d.yaml") + " --setup sideways")).exit_code, 2);
+  EXPECT_EQ(RunCli(Calibrate("--data " + (dir / "d.yaml") + " --pairs some")).exit_code, 2);
+}
+
+// Clean data: no sample is called an outlier, and stderr has no such warning.
+TEST(HeadEyeCli, CleanNoisyDataGiveNoOutlierWarning) {
+  TempDir dir;
+  testing::SyntheticHeadEyeOptions o;
+  o.motions = 10;
+  o.rot_noise_deg = 0.2;
+  o.trans_noise_mm = 0.5;
+  o.robot_rot_noise_deg = 0.04;
+  o.robot_trans_noise_mm = 0.1;
+  Write(dir / "d.yaml", DatasetText(testing::MakeSyntheticHeadEye(o).samples));
+  const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml") + " --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ParseJson(r.out).At("outliers").size(), 0u);
+  EXPECT_EQ(r.err.find("outlier"), std::string::npos) << r.err;
+}
+
 // --- Real data ----------------------------------------------------------------
 
 // MoveIt Calibration's solver test (BSD, copied into tests/data/moveit): 50
@@ -334,7 +543,8 @@ TEST(HeadEyeRealData, MoveItThroughConvertAndCli) {
 }
 
 // camodocal's example (BSD, tests/data/camodocal): 42 noisy eye-to-hand pairs,
-// one sample (36) about 20° off. It must be named.
+// one sample (36) about 20° off. It must be named. (Also named: sample 21,
+// 5.5° against a typical 1.8°; the MoveIt set, 50 samples, names none.)
 TEST(HeadEyeRealData, CamodocalOutlierIsNamed) {
   const HeadEyeDataset ds = LoadHeadEyeDataset(std::string(VGRASP_TEST_DATA_DIR) + "/camodocal/TransformPairsOutput.yml");
   ASSERT_EQ(ds.samples.size(), 42u);
@@ -344,6 +554,8 @@ TEST(HeadEyeRealData, CamodocalOutlierIsNamed) {
   EXPECT_NE(std::find(out.begin(), out.end(), 36), out.end());
   EXPECT_GT(r.residuals[36].rotation_deg, 15);
   EXPECT_LE(out.size(), 3u);  // the detector names a few, not half the set
+  const HeadEyeDataset moveit = LoadHeadEyeDataset(std::string(VGRASP_TEST_DATA_DIR) + "/moveit/pose_samples.json");
+  EXPECT_TRUE(FindOutlierSamples(Solve("refined", EyeInHandForm(moveit.samples, moveit.setup)).residuals).empty());
 }
 
 // ViSP tutorial poses v3.5.0 (GPL: read from ../shared/data, never copied).
@@ -360,11 +572,23 @@ TEST(HeadEyeRealData, VispTutorialMatchesPublishedEMcInMetresAndMillimetres) {
   EXPECT_EQ(ds.source_units, "m");
   const HeadEyeResult r = Solve("refined", ds.samples);
   const PoseDifference d = ComparePoses(VispPublishedEMc(), r.T_head_cam);
-  // The issue asks for 1 mm / 0.1°. Rotation holds (0.097°). Translation is
-  // 1.30 mm: ViSP's figure is a rotation-first, pair-based estimate (OpenCV's
-  // Park reproduces it to 0.11 mm), ours a joint per-sample one; on these 8
-  // samples the jackknife spread of either estimate is ~0.5° / 2-6 mm, so the
-  // 0.3 mm excess is noise, not bias (docs/algorithms.md). Asserted: 1.5 mm.
+  // The issue asks for 1 mm / 0.1°. Measured: 1.29 mm / 0.0996°. The
+  // published eMc is exactly what ViSP 3.5.0 computes from these files in
+  // metres (checked with libvisp-dev: 0.000 mm): the minimiser, over all
+  // pairs i < j, of |R_X θu_B − θu_A|² [rad²] + |(R_A − I) t_X − R_X t_B +
+  // t_A|² [m²] — unweighted, so 1 rad counts as 1 m. `refined` minimises the
+  // per-sample disagreement whitened by noise scales estimated from the data
+  // (variance components: 0.28° and 1.7 mm here). No choice of weighting
+  // in our per-sample cost comes within 1 mm: a fixed ratio (plain weighted
+  // LS) swept from 1 rad = 17 mm to 1 rad = 20 m stays ≥ 1.13 mm away
+  // (that at 0.25°; 1.29–1.39 mm wherever the rotation is within 0.1°),
+  // per-axis noise 1.17 mm / 0.13°; the difference is the pair-vs-sample
+  // formulation, not the weights. A parametric bootstrap on this
+  // geometry (400 sets, noise as estimated) puts refined's error at a median
+  // 1.9 mm / 0.26° and ViSP's (m) at 2.3 mm / 0.26°, and the two differ by a
+  // median 1.16 mm / 0.08° from noise alone (within 1 mm / 0.1° in only 31 %
+  // of the sets): 1 mm is below the disagreement of two sound estimators on 8
+  // samples (docs/algorithms.md). Asserted: 1.5 mm.
   EXPECT_LT(d.translation_mm, 1.5);
   EXPECT_LT(DegFromRad(d.rotation_rad), 0.1);
   // The chapter's validation: our T_base_pattern disagreement (rms over the
@@ -376,6 +600,8 @@ TEST(HeadEyeRealData, VispTutorialMatchesPublishedEMcInMetresAndMillimetres) {
   // Spread (max - min per axis): ours 6.32 / 3.44 / 5.06 mm, published 6.21 /
   // 5.84 / 5.07 mm: x is 0.1 mm wider, y 2.4 mm narrower. Asserted on the sum.
   EXPECT_LE(r.spread_mm.sum(), pub.spread_mm.sum());
+  // A clean real set: nobody is named an outlier.
+  EXPECT_TRUE(FindOutlierSamples(r.residuals).empty());
   // Millimetres in: the same data written in mm give the same answer.
   TempDir tmp;
   SaveHeadEyeDataset(tmp / "visp_mm.yaml", ds, false);

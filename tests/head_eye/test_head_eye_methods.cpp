@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 
 #include "head_eye_synthetic.h"
@@ -137,6 +138,38 @@ TEST(HeadEyeCalibrator, RefinedBeatsOpenCvMethodsOnNoisyData) {
   }
 }
 
+// The benchmark's tight cell (σ_r 0.05°, σ_t 2 mm, 3 motions, same seeds and
+// robot noise as bench_head_eye): translations carry little rotation
+// information, so `refined` can only match the rotation-only methods — it must
+// not lose to them (it did by 5 % with MAD noise scales: 0.1422° vs 0.1352°).
+// Measured: 0.1348° vs horaud 0.1352°, 5.64 vs 5.88 mm. 2 % allows for
+// last-digit differences between Ceres/OpenCV builds, not for that regression.
+TEST(HeadEyeCalibrator, RefinedNotWorseThanRotationOnlyWhenTranslationsAreNoisy) {
+  std::vector<double> rot_r, rot_h, tr_r, tr_h;
+  for (int seed = 1; seed <= 200; ++seed) {
+    SyntheticHeadEyeOptions o;
+    o.motions = 3;
+    o.seed = static_cast<unsigned>(seed * 7919 + 3);
+    o.rot_noise_deg = 0.05;
+    o.trans_noise_mm = 2.0;
+    o.robot_rot_noise_deg = 0.01;
+    o.robot_trans_noise_mm = 0.4;
+    const auto data = MakeSyntheticHeadEye(o);
+    const PoseDifference r = ComparePoses(data.T_head_cam, Solve("refined", data.samples).T_head_cam);
+    const PoseDifference h = ComparePoses(data.T_head_cam, Solve("horaud", data.samples).T_head_cam);
+    rot_r.push_back(r.rotation_rad);
+    rot_h.push_back(h.rotation_rad);
+    tr_r.push_back(r.translation_mm);
+    tr_h.push_back(h.translation_mm);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  EXPECT_LE(median(rot_r), 1.02 * median(rot_h));
+  EXPECT_LE(median(tr_r), median(tr_h));
+}
+
 // Chapter Table 2 row 1: T_h1 · T_m · T_c1 = T_p1 (eq. 8). The OCR'd numbers
 // are rounded to 4 digits (rotations) and 0.1 mm; 0.05 mm is the bar
 // (the spec measured 0.03 mm).
@@ -249,6 +282,83 @@ TEST(HeadEyeDiagnostics, NamesTheCorruptedSample) {
   EXPECT_EQ(FindOutlierSamples(r.residuals), std::vector<int>{6});
   // The robust loss keeps the answer close to the truth despite the outlier.
   EXPECT_LT(DegFromRad(ComparePoses(data.T_head_cam, r.T_head_cam).rotation_rad), 0.3);
+}
+
+// Tabulated χ² quantiles (e.g. Abramowitz & Stegun table 26.8).
+TEST(HeadEyeDiagnostics, ChiSquareQuantileMatchesTables) {
+  EXPECT_NEAR(ChiSquareQuantile(0.95, 3), 7.814728, 1e-5);
+  EXPECT_NEAR(ChiSquareQuantile(0.99, 3), 11.344867, 1e-5);
+  EXPECT_NEAR(ChiSquareQuantile(0.999, 3), 16.266236, 1e-5);
+  EXPECT_NEAR(ChiSquareQuantile(0.95, 1), 3.841459, 1e-5);
+  EXPECT_NEAR(ChiSquareQuantile(0.5, 10), 9.341818, 1e-5);
+}
+
+// Clean Gaussian data: the outlier rule (robust start, leave-one-out
+// covariance, F bound at 1 % over the samples, 3x the median residual) must
+// rarely name anyone. Nominal family-wise rate ≤ 1 %; measured over 300 sets
+// per level: 0 % (5 motions), 0–1.3 % (10 motions); the old rule (median +
+// 5 MAD, 3x median) 1.0–1.3 % and 0.7–3.0 %. Bound: 3 of 100.
+TEST(HeadEyeDiagnostics, CleanDataRarelyNameAnOutlier) {
+  for (int motions : {5, 10}) {
+    int flagged = 0;
+    for (unsigned seed = 1; seed <= 100; ++seed) {
+      SyntheticHeadEyeOptions o;
+      o.seed = seed * 31 + motions;
+      o.motions = motions;
+      o.rot_noise_deg = 0.2;
+      o.trans_noise_mm = 0.5;
+      o.robot_rot_noise_deg = 0.04;
+      o.robot_trans_noise_mm = 0.1;
+      const auto data = MakeSyntheticHeadEye(o);
+      if (!FindOutlierSamples(Solve("refined", data.samples).residuals).empty()) ++flagged;
+    }
+    EXPECT_LE(flagged, 3) << motions << " motions";
+  }
+}
+
+// A translation outlier (one sample's camera pose 15 mm off, 30x the noise)
+// is named, alone.
+TEST(HeadEyeDiagnostics, NamesATranslationOutlier) {
+  SyntheticHeadEyeOptions o;
+  o.motions = 12;
+  o.rot_noise_deg = 0.1;
+  o.trans_noise_mm = 0.5;
+  auto data = MakeSyntheticHeadEye(o);
+  data.samples[9].T_cam_pattern.translation() += Eigen::Vector3d(10, -10, 5);
+  EXPECT_EQ(FindOutlierSamples(Solve("refined", data.samples).residuals), std::vector<int>{9});
+}
+
+// `refined`'s noise scales: variance components (the residual sums over each
+// group's redundancy) recover the simulated camera noise; the plain MAD of the
+// fitted residuals is biased low (the 12 unknowns absorb part of the noise).
+TEST(HeadEyeCalibrator, RefinedNoiseEstimateIsUnbiased) {
+  double vce_rot = 0, vce_t = 0, mad_rot = 0;
+  const int seeds = 40;
+  for (unsigned seed = 1; seed <= seeds; ++seed) {
+    SyntheticHeadEyeOptions o;
+    o.seed = seed;
+    o.motions = 5;  // 6 samples: redundancy 24 of 36 rows
+    o.rot_noise_deg = 0.2;
+    o.trans_noise_mm = 1.0;
+    const auto data = MakeSyntheticHeadEye(o);
+    auto parse = [](const std::string& msg, double* rot, double* t) {
+      const size_t at = msg.find("noise estimate ");
+      ASSERT_NE(at, std::string::npos) << msg;
+      ASSERT_EQ(std::sscanf(msg.c_str() + at, "noise estimate %lf deg, [%lf", rot, t), 2) << msg;
+    };
+    double r = 0, t = 0;
+    parse(Solve("refined", data.samples).message, &r, &t);
+    vce_rot += r / seeds;
+    vce_t += t / seeds;
+    Value p = Value::Map();
+    p.Set("noise", "mad");
+    parse(Solve("refined", data.samples, MotionPairing::kConsecutive, p).message, &r, &t);
+    mad_rot += r / seeds;
+  }
+  // Mean of 40 estimates, each from 18 residuals per group: ±~4 % (1 σ).
+  EXPECT_NEAR(vce_rot, 0.2, 0.2 * 0.12);
+  EXPECT_NEAR(vce_t, 1.0, 0.12);
+  EXPECT_LT(mad_rot, vce_rot);
 }
 
 TEST(HeadEyeDiagnostics, ReportsAxesAnglesAndConditioning) {

@@ -8,3 +8,19 @@ add_dependencies(perception_cli perception)
 if(TARGET camera_models)
   add_dependencies(perception_cli camera_models)  # the embedded rig's radial2 cameras
 endif()
+# The perception benchmark (tests/benchmarks/bench_perception.cpp) renders its
+# stereo pairs with the simulator's renderer and the camera_models' radial2.
+if(TARGET bench_perception)
+  target_link_libraries(bench_perception PRIVATE vgrasp_sim)
+  add_dependencies(bench_perception perception)
+  if(TARGET camera_models)
+    add_dependencies(bench_perception camera_models)
+  endif()
+endif()
+# Simulator-rendered stereo pairs (sim_stereo.h): edge bias, side assignment,
+# Cramér–Rao multiples.
+vgrasp_add_test(perception_sim SOURCES test_sim_renders.cpp LINK vgrasp_sim ${OpenCV_LIBS})
+add_dependencies(perception_sim perception)
+if(TARGET camera_models)
+  add_dependencies(perception_sim camera_models)
+endif()

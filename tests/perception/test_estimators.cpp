@@ -117,6 +117,32 @@ TEST(PoseEstimators, NoiseErrorsWithinCramerRaoMultiples) {
   }
 }
 
+TEST(PoseEstimators, CovarianceFromResidualsRecoversTheCornerNoise) {
+  // sigma_from_residuals: the covariance is scaled by the a-posteriori σ² =
+  // SSR / (16 − 6) of the 8 stereo corners. Under independent corner noise of
+  // σ = 0.3 px its mean over 300 trials (3000 degrees of freedom: ±2.6 %) must
+  // match σ² = 0.09 px² — so the covariance matches the fixed-σ one — within 10 %;
+  // at σ = 0.05 px it must follow the noise down (ratio 0.05² / 0.3²).
+  Rig rig;
+  const Transform T = MarkPose(1100, RadFromDeg(25), RadFromDeg(40), RadFromDeg(-5), {20, 10});
+  Value p = Value::Map();
+  p.Set("sigma_from_residuals", true);
+  auto est = PerceptionRegistry().Create<PoseEstimator>("shape_constraint_stereo", p);
+  auto fixed = Estimator("shape_constraint_stereo");  // pixel_sigma 0.3
+  for (double sigma : {0.3, 0.05}) {
+    std::mt19937 rng(9);
+    double ratio = 0;
+    const int trials = 300;
+    for (int k = 0; k < trials; ++k) {
+      const RectangleObservation obs = Observe(rig, T, 100, 100, sigma, &rng);
+      const PoseEstimate a = est->Estimate(obs), b = fixed->Estimate(obs);
+      ASSERT_TRUE(a.ok && b.ok);
+      ratio += a.covariance.trace() / b.covariance.trace() / trials;
+    }
+    EXPECT_NEAR(ratio, sigma * sigma / 0.09, 0.1 * sigma * sigma / 0.09) << "sigma " << sigma;
+  }
+}
+
 TEST(PoseEstimators, RenderedStereoPairEndToEnd) {
   Rig rig;
   auto det = PerceptionRegistry().Create<FeatureDetector>("rect_vertices");

@@ -46,8 +46,10 @@ std::string Bytes(const std::string& path) {
 //   δθ_X × Z ≈ 0.05° × 1100 mm ≈ 1 mm (mostly along head z, set by the pitch
 //   motions only).
 // Over seeds 1–10 the command + `refined` gave median 0.056° / 1.2 mm, max
-// 0.091° / 2.0 mm (docs/benchmarks.md); seed 7, used here, is the worst of the
-// ten in translation (0.056°, 2.04 mm), not a hand-picked easy case. Bounds
+// 0.091° / 2.0 mm (docs/benchmarks.md); seed 7, used here, was the worst of the
+// ten in translation (0.056°, 2.04 mm), not a hand-picked easy case. With the
+// variance-component noise scales: median 0.046° / 0.97 mm, max 0.072° /
+// 1.69 mm, seed 7 0.046° / 1.29 mm. Bounds
 // ≈ 3σ of the estimates above: 0.2° and 3 mm — both below the error of the CAD
 // value the scenario starts from (0.6°, 3.3 mm).
 constexpr double kMaxRotationDeg = 0.2;
@@ -82,6 +84,9 @@ TEST(SimulateHeadEyeCli, CalibrationOnSimulatedImagesRecoversTheTruth) {
   std::cout << "T_head_cam error: " << DegFromRad(d.rotation_rad) << " deg, " << d.translation_mm << " mm\n";
   EXPECT_LT(DegFromRad(d.rotation_rad), kMaxRotationDeg);
   EXPECT_LT(d.translation_mm, kMaxTranslationMm);
+  // Clean simulated data: no sample is named an outlier (seeds 1-10 of this
+  // set name none; the old median + 5 MAD rule, on the earlier fit, named one).
+  EXPECT_EQ(cal.At("outliers").size(), 0u);
   // The derived board pose agrees with the true one: ≈ δθ_X·Z + δt_X ≈ 2 mm typical.
   const Transform P_true = ReadTransform(truth.At("T_base_pattern"));
   const PoseDifference dp = ComparePoses(P_true, ReadTransform(cal.At("T_base_pattern")));

@@ -1,2 +1,7 @@
-vgrasp_add_test(stages_controllers_test SOURCES stage_controllers_test.cpp)
+# The stage laws are also compiled into the test (not only loaded from the
+# plugin) so their static pieces (TiltRate, TurnTwist, …) can be tested directly.
+set(_stages_dir "${PROJECT_SOURCE_DIR}/plugins/stages")
+vgrasp_add_test(stages_controllers_test SOURCES stage_controllers_test.cpp
+  ${_stages_dir}/stage_common.cpp ${_stages_dir}/precise_align.cpp ${_stages_dir}/grasp.cpp)
+target_include_directories(stages_controllers_test PRIVATE "${_stages_dir}")
 add_dependencies(stages_controllers_test stages)

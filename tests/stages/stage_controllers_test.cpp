@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 
 #include "stage_harness.h"
+#include "stages.h"
 #include "vgrasp/io/yaml.h"
 
 namespace vgrasp {
 namespace {
 
 using testing::StageHarness;
+using stages::GraspStage;
+using stages::PreciseAlignStage;
 
 // Mark facing the robot (its z, away from the camera, along +x world).
 Transform MarkFacingRobot(const Eigen::Vector3d& p_world) {
@@ -120,8 +123,13 @@ struct PreciseFixture {
     const Features f = det.Detect(Image(), h.model().camera("wrist_left"));
     EXPECT_FALSE(f.blobs.empty());
     const Blob& b = f.blobs.at(0);
+    // The mark's normal in the camera at the taught pose (truth: the fake detector is exact).
+    const Eigen::Vector3d n = (h.world.T_world_cam[h.model().camera("wrist_left")].inverse() *
+                               h.world.T_world_green[0]).linear().col(2);
     return ParseYaml("{left: {u: " + std::to_string(b.centroid.x()) + ", v: " + std::to_string(b.centroid.y()) +
-                     ", s: " + std::to_string(b.area_px) + ", theta_rad: " + std::to_string(b.angle_rad) + "}}");
+                     ", s: " + std::to_string(b.area_px) + ", theta_rad: " + std::to_string(b.angle_rad) +
+                     ", normal_in_cam: [" + std::to_string(n.x()) + ", " + std::to_string(n.y()) + ", " +
+                     std::to_string(n.z()) + "]}}");
   }
 };
 
@@ -193,6 +201,93 @@ TEST(PreciseAlignStage, MissingFStarIsAConfigurationError) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ExitCode::kConfig);
     EXPECT_NE(std::string(e.what()).find("no desired features f*"), std::string::npos);
+  }
+}
+
+// --- Tilt control (our extension of eq. 45–46: the mark normal in the wrist camera).
+
+TEST(PreciseAlignStage, TiltRateTurnsTheNormalOntoTheTaughtOne) {
+  // Property over random pairs: with ω = λ (n* × n) the normal seen by the
+  // camera, ṅ = −ω × n, approaches n* (d(n·n*)/dt > 0) and ω has no part along n*.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0, 1);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d n_star = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Eigen::Vector3d n = Eigen::Vector3d(n_star + 0.3 * Eigen::Vector3d(g(rng), g(rng), g(rng))).normalized();
+    const Eigen::Vector3d w = PreciseAlignStage::TiltRate(n_star, n, 1.0);
+    const Eigen::Vector3d n_dot = -w.cross(n);
+    EXPECT_GT(n_dot.dot(n_star), 0) << i;
+    EXPECT_NEAR(w.dot(n_star), 0, 1e-12);
+    EXPECT_NEAR(PreciseAlignStage::TiltError(n_star, n), std::acos(std::clamp(n.dot(n_star), -1.0, 1.0)), 1e-6);
+  }
+  // A camera tilted +δ about its own x axis sees the normal turned by −δ; the law
+  // answers with ω_x < 0, turning back.
+  const Eigen::Vector3d n_star(0, 0, 1);
+  const Eigen::Vector3d n = RotX(-0.05) * n_star;
+  EXPECT_LT(PreciseAlignStage::TiltRate(n_star, n, 1.0).x(), 0);
+}
+
+// The hand starts tilted (as after coarse alignment through a wrong head-eye
+// calibration) with the 4-DOF features already nearly right.
+Transform TiltedStart(PreciseFixture& fx) {
+  Twist d;
+  d << 4, -3, 6, RadFromDeg(2.0), RadFromDeg(-1.5), RadFromDeg(1);
+  const Transform T_cam_shift = MakeTransform(RotationFromAxisAngle(d.tail<3>()), d.head<3>());
+  return fx.T_base_taught * fx.h.model().T_hand_wrist[0] * T_cam_shift * fx.h.model().T_hand_wrist[0].inverse();
+}
+
+TEST(PreciseAlignStage, TiltControlRemovesTheTiltTheChapterLawLeaves) {
+  double tilt_on = 0, tilt_off = 0, mm_on = 0;
+  for (bool on : {true, false}) {
+    PreciseFixture fx(on ? ", tolerance_tilt_rad: 0.001" : ", tilt_control: false");
+    Value task = Value::Map();
+    task.Set("target", Value::Map());
+    task.Set("f_star", fx.FStar());
+    fx.h.SetTask(task);
+    fx.h.hands()[0] = TiltedStart(fx);
+    fx.h.Enter();
+    const StageOutput out = fx.h.RunUntilDone(30);
+    ASSERT_EQ(out.status.state, StageState::kDone) << on << ": " << out.status.reason;
+    const PoseDifference diff = ComparePoses(fx.T_base_taught, fx.h.hands()[0]);
+    (on ? tilt_on : tilt_off) = DegFromRad(diff.rotation_rad);
+    if (on) mm_on = diff.translation_mm;
+  }
+  // With tilt control the pose is the taught one: 0.001 rad tolerance on the
+  // normal (0.06°) plus θ's 0.002 rad; 0.3 px ≈ 0.09 mm, and the 60 mm lever of
+  // the residual tilt adds < 0.1 mm.
+  EXPECT_LT(tilt_on, 0.15);
+  EXPECT_LT(mm_on, 0.4);
+  // The chapter's law converges in (u, v, s, θ) but keeps most of the 2.5° tilt.
+  EXPECT_GT(tilt_off, 1.5);
+}
+
+TEST(PreciseAlignStage, TiltControlConvergesWithPixelNoise) {
+  PreciseFixture fx(", tolerance_tilt_rad: 0.004");
+  Value task = Value::Map();
+  task.Set("target", Value::Map());
+  task.Set("f_star", fx.FStar());
+  fx.h.SetTask(task);
+  fx.h.world.pixel_noise = 0.1;  // px per corner, about what rect_vertices achieves on the renders
+  fx.h.hands()[0] = TiltedStart(fx);
+  fx.h.Enter();
+  const StageOutput out = fx.h.RunUntilDone(30);
+  ASSERT_EQ(out.status.state, StageState::kDone) << out.status.reason;
+  // 0.004 rad tolerance on the filtered normal (0.23°) + θ 0.002 rad + filter lag.
+  EXPECT_LT(DegFromRad(ComparePoses(fx.T_base_taught, fx.h.hands()[0]).rotation_rad), 0.5);
+}
+
+TEST(PreciseAlignStage, TiltControlWithoutTaughtNormalIsAConfigurationError) {
+  PreciseFixture fx;
+  Value task = Value::Map();
+  task.Set("target", Value::Map());
+  task.Set("f_star", ParseYaml("{left: {u: 320, v: 240, s: 5000, theta_rad: 0}}"));
+  fx.h.SetTask(task);
+  try {
+    fx.h.Enter();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kConfig);
+    EXPECT_NE(std::string(e.what()).find("tilt_control needs f*.left.normal_in_cam"), std::string::npos) << e.what();
   }
 }
 
@@ -294,6 +389,125 @@ TEST(GraspStage, AdvancesToContactClosesAndTurnsTheValve) {
     // The hand stayed on its circle: the force law kept the radius.
     EXPECT_NEAR(r.norm(), r0.norm(), 3) << arm;
   }
+}
+
+TEST(GraspStage, TurnLawYieldsInTheConstrainedDirectionsOnly) {
+  const Eigen::Vector3d c(0, 0, 0), a(1, 0, 0), p(0, 150, 0);  // tangent a × r = +z
+  GraspStage::TurnGains g;  // 1.5 mm/s/N, 2e-4 rad/s/N·mm, 15 N
+  const double w = 0.2;
+  auto tw = [&](const Eigen::Vector3d& F, const Eigen::Vector3d& tau) {
+    return GraspStage::TurnTwist(p, F, tau, c, a, w, g);
+  };
+  // No load: exactly the position-controlled turn (ω·r along the tangent).
+  EXPECT_NEAR((tw({0, 0, 0}, {0, 0, 0}).head<3>() - Eigen::Vector3d(0, 0, 30)).norm(), 0, 1e-12);
+  // A radial or axial force moves the hand along it (admittance).
+  EXPECT_NEAR(tw({0, 10, 0}, {0, 0, 0})[1], 15, 1e-9);
+  EXPECT_NEAR(tw({-8, 0, 0}, {0, 0, 0})[0], -12, 1e-9);
+  // A tangential force the turn needs (≤ 15 N) does not slow it…
+  EXPECT_NEAR(tw({0, 0, -10}, {0, 0, 0})[2], 30, 1e-9);
+  // …beyond it the hand yields: 25 N resisting → 10 N excess → 15 mm/s slower.
+  EXPECT_NEAR(tw({0, 0, -25}, {0, 0, 0})[2], 15, 1e-9);
+  // Torque off the valve axis turns the hand along it; about the axis it does not.
+  EXPECT_NEAR(tw({0, 0, 0}, {0, 1000, 0})[4], 0.2, 1e-12);
+  EXPECT_NEAR(tw({0, 0, 0}, {1000, 0, 0})[3], w, 1e-12);
+  // The first cut (compliant: false) has no yield along the tangent.
+  g.compliant = false;
+  EXPECT_NEAR(tw({0, 0, -25}, {0, 0, 0})[2], 30, 1e-9);
+}
+
+// A valve the hands actually hold: handles tied to the hands by 10 N/mm springs,
+// Coulomb + viscous friction (the simulator's model and numbers), turning about
+// the TRUE axis; the stage believes a valve pose from the head cameras that is
+// off by `believed_error` (as with 2° / 10 mm of head-eye error).
+struct HeldValve {
+  Transform T_base_valve;  // truth
+  double phi = 0, last_t = -1, max_force = 0;
+  std::array<bool, 2> held = {false, false};
+  std::array<Eigen::Vector3d, 2> r0;
+  std::array<double, 2> contact_depth;
+};
+
+struct CompliantGraspFixture {
+  StageHarness h;
+  std::shared_ptr<HeldValve> valve = std::make_shared<HeldValve>();
+  CompliantGraspFixture(const std::string& params, const Transform& believed_error) : h("grasp", Params(params)) {
+    valve->T_base_valve = MarkFacingRobot({700, 0, -100});
+    h.SetTask(ValveTask());
+    h.ctx().poses()["T_world_valve"] = valve->T_base_valve * believed_error;  // base at the world origin
+    for (int arm = 0; arm < 2; ++arm) {
+      // Precise alignment put each hand at its taught pose relative to the TRUE valve.
+      h.hands()[arm] = valve->T_base_valve * MakeTransform(Eigen::Matrix3d::Identity(), {arm == 0 ? -150.0 : 150.0, 0, -150});
+      valve->contact_depth[arm] = -150 + 60;
+    }
+    auto v = valve;
+    h.sense = [v](Observation& obs, const std::array<Transform, 2>& hands) {
+      const double dt = v->last_t < 0 ? 0 : obs.time_s - v->last_t;
+      v->last_t = obs.time_s;
+      const Eigen::Vector3d c = v->T_base_valve.translation(), a = -v->T_base_valve.linear().col(2);
+      double torque = 0;
+      for (int arm = 0; arm < 2; ++arm) {
+        const Eigen::Vector3d p = hands[arm].translation();
+        if (!v->held[arm] && obs.arms[arm].gripper_closed) {
+          v->held[arm] = true;
+          v->r0[arm] = RotationFromAxisAngle(-v->phi * a) * (p - c);
+        }
+        Eigen::Vector3d F = Eigen::Vector3d::Zero();
+        if (v->held[arm]) {
+          const Eigen::Vector3d attach = c + RotationFromAxisAngle(v->phi * a) * v->r0[arm];
+          F = 10.0 * (attach - p);
+          torque += a.dot((attach - c).cross(-F));
+          v->max_force = std::max(v->max_force, F.norm());
+        } else {
+          const double pen = (v->T_base_valve.inverse() * p).z() - v->contact_depth[arm];
+          if (pen > 0) F = 2.0 * pen * a;  // the handle's end pushes the palm back
+        }
+        obs.arms[arm].wrench.head<3>() = hands[arm].linear().transpose() * F;
+        obs.arms[arm].wrench.tail<3>().setZero();
+      }
+      const double tau_s = 800, visc = 3000;  // N·mm, N·mm·s/rad (valve.yaml)
+      if (std::abs(torque) > tau_s) v->phi += dt * (torque - std::copysign(tau_s, torque)) / visc;
+    };
+  }
+};
+
+Transform HeadCameraValveError() {
+  // 25 mm beside the true axis and 2° tilted: what 2° / 10 mm of head-eye error
+  // did to the valve pose in the trials (the debugged seed: 30 mm).
+  return MakeTransform(RotationFromAxisAngle(Eigen::Vector3d(RadFromDeg(1.5), RadFromDeg(1.3), 0)), {25, -8, 5});
+}
+
+TEST(GraspStage, CompliantTurnKeepsTheForceBoundedWithAWrongValveAxis) {
+  // The head cameras' axis (axis_from_hands: false): only the admittance law protects.
+  CompliantGraspFixture fx("{turn_angle_deg: 30, max_advance_mm: 100, axis_from_hands: false}", HeadCameraValveError());
+  fx.h.Enter();
+  const StageOutput out = fx.h.RunUntilDone(60);
+  ASSERT_EQ(out.status.state, StageState::kDone) << out.status.reason;
+  EXPECT_NEAR(DegFromRad(fx.valve->phi), 30, 4);
+  // turn_force_n (15 N) + the yield needed to absorb the hands' mismatch
+  // (ω·25 mm ≈ 6 mm/s at 1.5 mm/s/N ≈ 4 N) + the radial part: well under 30 N.
+  EXPECT_LT(fx.valve->max_force, 30);
+}
+
+TEST(GraspStage, RigidTurnOnAWrongValveAxisHitsTheForceLimit) {
+  // The same with the first cut's law: the hands fight the valve and each other.
+  CompliantGraspFixture fx("{turn_angle_deg: 30, max_advance_mm: 100, axis_from_hands: false, compliant: false}",
+                           HeadCameraValveError());
+  fx.h.Enter();
+  const StageOutput out = fx.h.RunUntilDone(60);
+  EXPECT_EQ(out.status.state, StageState::kFailed);
+  EXPECT_NE(out.status.reason.find("above max_force_n"), std::string::npos) << out.status.reason;
+}
+
+TEST(GraspStage, AxisFromTheHandsRemovesTheHeadCameraError) {
+  CompliantGraspFixture fx("{turn_angle_deg: 30, max_advance_mm: 100}", HeadCameraValveError());
+  fx.h.Enter();
+  const StageOutput out = fx.h.RunUntilDone(60);
+  ASSERT_EQ(out.status.state, StageState::kDone) << out.status.reason;
+  EXPECT_NEAR(DegFromRad(fx.valve->phi), 30, 2);
+  // Only the valve's friction: (800 + 3000·0.25) N·mm shared by two hands at
+  // 150 mm ≈ 5 N each, plus the spring's lag behind the start of the turn.
+  EXPECT_LT(fx.valve->max_force, 10);
+  EXPECT_EQ(fx.h.ctx().memory().GetString("grasp_axis_source", ""), "hands (taught pre-grasp poses)");
 }
 
 TEST(GraspStage, FailsWithoutContact) {

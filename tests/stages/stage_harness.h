@@ -128,7 +128,9 @@ class FakeMarks : public FeatureDetector {
   bool green_;
 };
 
-// Returns the TRUE rectangle pose in the left camera (plus optional error).
+// Returns the TRUE rectangle pose in the left camera for the red mark; for a
+// green-mark-sized rectangle (the wrist tilt control) it solves the chapter's
+// shape constraint on the quad's corners, so pixel noise reaches the estimate.
 class FakeEstimator : public PoseEstimator {
  public:
   FakeEstimator(const World* w) : w_(w) {}
@@ -136,6 +138,15 @@ class FakeEstimator : public PoseEstimator {
     PoseEstimate e;
     auto it = w_->T_world_cam.find(obs.left);
     if (it == w_->T_world_cam.end() || !obs.left_quad) return e;
+    if (obs.width_mm == w_->green_w && obs.height_mm == w_->green_h) {
+      std::array<Eigen::Vector2d, 4> xn;
+      for (int k = 0; k < 4; ++k) xn[k] = obs.left->Unproject(obs.left_quad->corners[k]).hnormalized();
+      const ShapeConstraintSolution s = SolveShapeConstraint(xn, obs.width_mm, obs.height_mm);
+      e.ok = s.ok;
+      e.message = s.message;
+      e.T_cam_rect = s.T_cam_rect;
+      return e;
+    }
     e.ok = true;
     e.T_cam_rect = it->second.inverse() * w_->T_world_rect;
     return e;

@@ -96,6 +96,9 @@ EngineSession::EngineSession(const std::string& scenario, uint64_t seed)
   const Value doc = LoadDocument(scenario, "scenarios");
   scenario_name_ = doc.where().file;
   Engine::Setup setup = Engine::Setup::FromScenario(doc, seed);
+  // The console shows every camera whole: no tracking windows / on-demand frames
+  // (perception.camera_windows is for headless runs).
+  setup.camera_windows = false;
   stages_ = setup.stages;
   task_ = setup.task;
   engine_ = std::make_unique<Engine>(std::move(setup));

@@ -11,6 +11,24 @@
 
 namespace vgrasp {
 
+// A pixel rectangle: columns [x, x + width), rows [y, y + height).
+struct ImageRect {
+  int x = 0, y = 0, width = 0, height = 0;
+  bool empty() const { return width <= 0 || height <= 0; }
+  int x2() const { return x + width; }   // one past the last column
+  int y2() const { return y + height; }  // one past the last row
+  int64_t area() const { return empty() ? 0 : int64_t(width) * height; }
+  bool Contains(int u, int v) const { return u >= x && u < x2() && v >= y && v < y2(); }
+  bool Contains(const ImageRect& r) const { return r.x >= x && r.y >= y && r.x2() <= x2() && r.y2() <= y2(); }
+  ImageRect Intersect(const ImageRect& r) const;
+  ImageRect Union(const ImageRect& r) const;  // bounding rectangle (an empty side is ignored)
+  ImageRect Grow(int margin) const { return {x - margin, y - margin, width + 2 * margin, height + 2 * margin}; }
+  bool operator==(const ImageRect& r) const {
+    return x == r.x && y == r.y && width == r.width && height == r.height;
+  }
+  bool operator!=(const ImageRect& r) const { return !(*this == r); }
+};
+
 struct Image {
   int width = 0;
   int height = 0;
@@ -30,6 +48,16 @@ struct Image {
   const uint8_t* row(int v) const { return data() + v * stride(); }
   // Deep copy (Image copies share pixels by default, like cv::Mat).
   Image Clone() const;
+
+  // Tracking windows (camera AOI readout): the region that holds real pixels.
+  // Empty (the default) = the whole image. Outside it the content is undefined
+  // (the simulator leaves it 0); detectors scan only ValidRect().
+  ImageRect valid;
+  ImageRect ValidRect() const {
+    const ImageRect all{0, 0, width, height};
+    return valid.empty() ? all : valid.Intersect(all);
+  }
+  bool windowed() const { return !valid.empty() && !valid.Contains(ImageRect{0, 0, width, height}); }
 };
 
 }  // namespace vgrasp

@@ -173,6 +173,7 @@ std::vector<HeadEyeSampleResidual> HeadEyeResiduals(const std::vector<HeadEyeSam
     HeadEyeSampleResidual r;
     r.sample = static_cast<int>(i);
     r.rotation_deg = DegFromRad(RotationDistance(T_base_pattern.rotation(), T_i.rotation()));
+    r.rotation_error_deg = DegFromRad(1.0) * AxisAngleFromRotation(T_i.rotation() * T_base_pattern.rotation().transpose());
     r.translation_error_mm = T_i.translation() - T_base_pattern.translation();
     r.translation_mm = r.translation_error_mm.norm();
     out.push_back(r);
@@ -225,25 +226,180 @@ void FinishHeadEyeResult(const std::vector<HeadEyeSample>& samples, HeadEyeResul
   result->spread_mm = samples.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(hi - lo);
 }
 
-std::vector<int> FindOutlierSamples(const std::vector<HeadEyeSampleResidual>& residuals, double k) {
+namespace {
+
+// Regularised lower incomplete gamma P(a, x): series below a + 1, Lentz's
+// continued fraction for Q = 1 − P above.
+double GammaP(double a, double x) {
+  if (x <= 0) return 0;
+  const double log_front = a * std::log(x) - x - std::lgamma(a);
+  if (x < a + 1) {
+    double term = 1.0 / a, sum = term;
+    for (int k = 1; k < 1000 && std::abs(term) > 1e-16 * std::abs(sum); ++k) {
+      term *= x / (a + k);
+      sum += term;
+    }
+    return std::min(1.0, sum * std::exp(log_front));
+  }
+  constexpr double kTiny = 1e-300;
+  double b = x + 1 - a, c = 1 / kTiny, d = 1 / b, h = d;
+  for (int k = 1; k < 1000; ++k) {
+    const double an = -k * (k - a);
+    b += 2;
+    d = an * d + b;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = b + an / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1 / d;
+    const double step = d * c;
+    h *= step;
+    if (std::abs(step - 1) < 1e-16) break;
+  }
+  return std::max(0.0, 1.0 - std::exp(log_front) * h);
+}
+
+// Regularised incomplete beta I_x(a, b) (continued fraction, Lentz).
+double BetaCf(double a, double b, double x) {
+  constexpr double kTiny = 1e-300;
+  double c = 1, d = 1 - (a + b) * x / (a + 1);
+  if (std::abs(d) < kTiny) d = kTiny;
+  d = 1 / d;
+  double h = d;
+  for (int m = 1; m < 1000; ++m) {
+    const double m2 = 2.0 * m;
+    double aa = m * (b - m) * x / ((a + m2 - 1) * (a + m2));
+    d = 1 + aa * d;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = 1 + aa / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1 / d;
+    h *= d * c;
+    aa = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1));
+    d = 1 + aa * d;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = 1 + aa / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1 / d;
+    const double step = d * c;
+    h *= step;
+    if (std::abs(step - 1) < 1e-16) break;
+  }
+  return h;
+}
+
+double BetaI(double a, double b, double x) {
+  if (x <= 0) return 0;
+  if (x >= 1) return 1;
+  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) +
+                                b * std::log1p(-x));
+  if (x < (a + 1) / (a + b + 2)) return front * BetaCf(a, b, x) / a;
+  return 1 - front * BetaCf(b, a, 1 - x) / b;
+}
+
+// Quantile of F(d1, d2) through the beta distribution.
+double FQuantile(double p, double d1, double d2) {
+  double lo = 0, hi = 1;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (BetaI(0.5 * d1, 0.5 * d2, mid) < p ? lo : hi) = mid;
+  }
+  const double x = 0.5 * (lo + hi);
+  return (d2 / d1) * x / std::max(1e-300, 1 - x);
+}
+
+}  // namespace
+
+double ChiSquareQuantile(double p, int dof) {
+  p = std::min(std::max(p, 1e-15), 1 - 1e-15);
+  const double a = 0.5 * std::max(1, dof);
+  double lo = 0, hi = std::max(10.0, 2.0 * dof);
+  while (GammaP(a, hi / 2) < p) hi *= 2;
+  for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (GammaP(a, mid / 2) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::vector<int> FindOutlierSamples(const std::vector<HeadEyeSampleResidual>& residuals, double alpha) {
   // Below these floors nobody cares (and noise-free data flag nothing).
   constexpr double kFloorDeg = 0.01, kFloorMm = 0.01;
-  std::vector<double> rot, tr;
-  for (const auto& r : residuals) {
-    rot.push_back(r.rotation_deg);
-    tr.push_back(r.translation_mm);
-  }
-  auto threshold = [k](const std::vector<double>& v, double floor) {
-    const double med = Median(v);
+  const int n = static_cast<int>(residuals.size());
+  if (n < 4) return {};
+  const double p_sample = 1.0 - alpha / n;  // Bonferroni over the samples
+  // The residuals of T_base_pattern are seldom isotropic (lever arms, a neck
+  // with 2 joints): a full covariance is used as soon as F(3, m − 3) has 3
+  // denominator degrees of freedom.
+  constexpr int kMinFull = 6;
+  auto flags = [&](auto vec, double floor) {
+    std::vector<Eigen::Vector3d> v;
+    for (const auto& r : residuals) v.push_back(vec(r));
+    // 1. Robust start: 1.4826·MAD of the components about each axis's median;
+    //    samples far beyond it (4x the χ² bound in variance) are set aside
+    //    so that they cannot inflate the scale used to judge the others.
+    Eigen::Vector3d med;
+    for (int k = 0; k < 3; ++k) {
+      std::vector<double> axis;
+      for (const auto& x : v) axis.push_back(x[k]);
+      med[k] = Median(axis);
+    }
     std::vector<double> dev;
-    for (double x : v) dev.push_back(std::abs(x - med));
-    const double mad = Median(dev);
-    return std::max({med + k * 1.4826 * mad, 3 * med, floor});
+    for (const auto& x : v)
+      for (int k = 0; k < 3; ++k) dev.push_back(std::abs(x[k] - med[k]));
+    const double s0 = 1.4826 * Median(dev);
+    const double loose = 4 * ChiSquareQuantile(p_sample, 3);
+    std::vector<bool> inlier(n, true);
+    for (int i = 0; i < n; ++i) inlier[i] = s0 <= 0 || (v[i] - med).squaredNorm() <= loose * s0 * s0;
+    // 2. Each sample against the others' inliers (leave-one-out), so its own
+    //    residual does not mask it: d = x_i − mean, and with the m others'
+    //    covariance S, d S⁻¹ d follows a scaled F with the residual's 3
+    //    degrees of freedom: (m+1)(m−1)·3 / (m(m−3)) · F(3, m−3). With fewer
+    //    than 6 others S's shape is unknown: ‖d‖² / (tr S / 3) is compared
+    //    with the bound valid for any shape, (1 + 1/m)·3 · F(1, m−1).
+    // 3. And practically large: 3x the median distance from the median (for
+    //    isotropic Gaussian noise that alone is p ≈ 1e-4), so that a tiny
+    //    variance in one direction (a 2-joint neck confines the residuals)
+    //    cannot make an ordinary-sized residual an "outlier".
+    std::vector<double> dist;
+    for (const auto& x : v) dist.push_back((x - med).norm());
+    const double typical = Median(dist);
+    std::vector<bool> out(n, false);
+    for (int i = 0; i < n; ++i) {
+      if (v[i].norm() <= floor || (v[i] - med).norm() <= 3 * typical) continue;
+      std::vector<int> others;
+      for (int j = 0; j < n; ++j)
+        if (j != i && inlier[j]) others.push_back(j);
+      const int m = static_cast<int>(others.size());
+      if (m < 3) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (int j : others) mean += v[j] / m;
+      Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+      for (int j : others) S += (v[j] - mean) * (v[j] - mean).transpose() / (m - 1);
+      const Eigen::Vector3d d = v[i] - mean;
+      double stat, bound;
+      if (m >= kMinFull && S.determinant() > 1e-12 * std::pow(S.trace() / 3, 3)) {
+        stat = d.dot(S.ldlt().solve(d));
+        bound = 3.0 * (m + 1) * (m - 1) / (m * (m - 3.0)) * FQuantile(p_sample, 3, m - 3);
+      } else {
+        const double s2 = S.trace() / 3;
+        if (s2 <= 0) {
+          out[i] = true;
+          continue;
+        }
+        // Too few samples to know the covariance's shape: the bound that holds
+        // for any shape (the worst case, all variance along one direction).
+        stat = d.squaredNorm() / s2;
+        bound = 3.0 * (1 + 1.0 / m) * FQuantile(p_sample, 1, m - 1.0);
+      }
+      out[i] = stat > bound;
+    }
+    return out;
   };
-  const double thr_r = threshold(rot, kFloorDeg), thr_t = threshold(tr, kFloorMm);
+  const auto rot = flags([](const HeadEyeSampleResidual& r) { return r.rotation_error_deg; }, kFloorDeg);
+  const auto tr = flags([](const HeadEyeSampleResidual& r) { return r.translation_error_mm; }, kFloorMm);
   std::vector<int> out;
-  for (const auto& r : residuals)
-    if (r.rotation_deg > thr_r || r.translation_mm > thr_t) out.push_back(r.sample);
+  for (int i = 0; i < n; ++i)
+    if (rot[i] || tr[i]) out.push_back(residuals[i].sample);
   return out;
 }
 

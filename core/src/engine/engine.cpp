@@ -79,6 +79,12 @@ Engine::Setup Engine::Setup::FromScenario(const Value& scenario, uint64_t seed) 
   if (!(s.control_period_s > 0) || s.control_period_s > 1)
     task.At("control_period_s").Fail("control_period_s must be in (0, 1] s");
   s.max_time_s = task.GetDouble("max_time_s", s.max_time_s);
+  if (const Value* perception = scenario.Find("perception")) {
+    if (!perception->IsMap()) perception->Fail("perception: expected a map (keys: camera_windows)");
+    for (const auto& [key, child] : perception->entries())
+      if (key != "camera_windows") child.Fail("unknown perception key '" + key + "' (valid: camera_windows)");
+    s.camera_windows = perception->GetBool("camera_windows", s.camera_windows);
+  }
   if (const Value* arms = task.Find("arms")) {
     s.arms.clear();
     for (const auto& name : arms->AsStringList()) {
@@ -109,7 +115,8 @@ Engine::Engine(Setup setup)
       period_s_(setup.control_period_s),
       max_time_s_(setup.max_time_s),
       seed_(setup.seed),
-      arms_(setup.arms) {
+      arms_(setup.arms),
+      camera_windows_(setup.camera_windows) {
   VGRASP_CHECK(backend_ != nullptr);
   std::string err;
   if (!setup.limits.IsValid(&err)) throw Error(ExitCode::kConfig, err);
@@ -128,7 +135,10 @@ Engine::Engine(Setup setup)
   }
   context_.SetArms(arms_);
   context_.SetTask(setup.task);
+  context_.SetCameraWindows(camera_windows_);
   backend_->Reset(seed_);
+  // Frames on demand: the very first observation already serves the first stage only.
+  if (camera_windows_ && !controllers_.empty()) backend_->SetActiveCameras(controllers_.front()->RequiredCameras());
   last_command_ = Command::Zero(model_.arms[0].dof());
 }
 
@@ -185,8 +195,35 @@ void Engine::Reset(uint64_t seed) {
   abort_requested_ = false;
   steps_requested_ = 0;
   last_command_ = Command::Zero(model_.arms[0].dof());
+  if (camera_windows_ && !hints_sent_.empty()) backend_->SetCameraHints({});
+  hints_sent_.clear();
+  if (camera_windows_ && !controllers_.empty()) backend_->SetActiveCameras(controllers_.front()->RequiredCameras());
   state_ = EngineState::kIdle;
   PublishState();
+}
+
+void Engine::SendCameraHints(const Observation& obs, const StageSpec& spec, bool clear) {
+  if (!camera_windows_) return;
+  std::map<std::string, CameraHint> hints;
+  if (!clear) {
+    const auto& requests = context_.camera_requests();
+    for (const auto& [name, frame] : obs.cameras) {
+      CameraHint h;
+      auto it = requests.find(name);
+      if (it == requests.end()) {
+        h.wanted = false;  // no stage looked at it: frames on demand only
+      } else {
+        h.window = it->second.window;
+        auto r = spec.unseen_camera_rate_hz.find(name);
+        if (!it->second.target_seen && r != spec.unseen_camera_rate_hz.end()) h.min_period_s = 1.0 / r->second;
+      }
+      hints[name] = h;
+    }
+  }
+  if (hints != hints_sent_) {
+    backend_->SetCameraHints(hints);
+    hints_sent_ = std::move(hints);
+  }
 }
 
 void Engine::EnterCurrentStage(const std::string& why) {
@@ -200,6 +237,8 @@ void Engine::EnterCurrentStage(const std::string& why) {
   bus_.Publish(e);
   StageController& c = *controllers_[scheduler_->current_index()];
   backend_->SetActiveCameras(c.RequiredCameras());
+  // A new stage starts from whole frames of every camera it requires.
+  SendCameraHints(last_obs_, spec, /*clear=*/true);
   c.Enter(context_);
 }
 
@@ -323,6 +362,7 @@ bool Engine::Cycle() {
         const Scheduler::Transition tr = scheduler_->Update(out.status, t);
         if (tr.decision == Scheduler::Decision::kStay) {
           wanted = Resolve(out.intent, obs);
+          SendCameraHints(obs, spec, /*clear=*/false);
         } else {
           controller.Leave(context_);
           Event left;

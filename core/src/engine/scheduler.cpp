@@ -14,7 +14,7 @@ std::vector<StageSpec> ParseStageSpecs(const Value& stages) {
     problems.ThrowIfAny(ExitCode::kConfig);
   }
   static const std::set<std::string> kKeys = {"name", "controller", "params", "timeout_s", "fallback",
-                                              "max_retries"};
+                                              "max_retries", "unseen_camera_rate_hz"};
   std::set<std::string> names;
   for (size_t i = 0; i < stages.size(); ++i) {
     const Value& s = stages[i];
@@ -27,7 +27,8 @@ std::vector<StageSpec> ParseStageSpecs(const Value& stages) {
     StageSpec spec;
     for (const auto& [key, child] : s.entries())
       if (!kKeys.count(key))
-        problems.Add("unknown stage key '" + key + "' (valid: name, controller, params, timeout_s, fallback, max_retries)",
+        problems.Add("unknown stage key '" + key +
+                         "' (valid: name, controller, params, timeout_s, fallback, max_retries, unseen_camera_rate_hz)",
                      child.where());
     try {
       spec.name = s.At("name").AsString();
@@ -40,6 +41,17 @@ std::vector<StageSpec> ParseStageSpecs(const Value& stages) {
       spec.fallback = s.GetString("fallback", "");
       spec.max_retries = static_cast<int>(s.GetInt("max_retries", spec.max_retries));
       if (spec.max_retries < 0) problems.Add("max_retries must be >= 0", s.At("max_retries").where());
+      if (const Value* r = s.Find("unseen_camera_rate_hz")) {
+        if (!r->IsMap()) {
+          problems.Add("unseen_camera_rate_hz: expected a map camera -> frames per second", r->where());
+        } else {
+          for (const auto& [camera, hz] : r->entries()) {
+            const double v = hz.AsDouble();
+            if (!(v > 0)) problems.Add("unseen_camera_rate_hz." + camera + " must be > 0 (frames per second)", hz.where());
+            else spec.unseen_camera_rate_hz[camera] = v;
+          }
+        }
+      }
     } catch (const Error& e) {
       for (const auto& p : e.problems()) problems.Add(p.message, p.where);
       continue;

@@ -98,6 +98,20 @@ void StageContext::BeginCycle(const FrameTree& frames, double time_s, double dt_
   dt_s_ = dt_s;
   features_ = Value::Map();
   errors_ = Value::Map();
+  camera_requests_.clear();
+}
+
+void StageContext::RequestCamera(const std::string& camera, const std::optional<ImageRect>& window,
+                                 bool target_seen) {
+  auto it = camera_requests_.find(camera);
+  if (it == camera_requests_.end()) {
+    camera_requests_[camera] = CameraRequest{window, target_seen};
+    return;
+  }
+  CameraRequest& r = it->second;
+  if (!r.window || !window) r.window.reset();
+  else r.window = r.window->Union(*window);
+  r.target_seen = r.target_seen || target_seen;
 }
 
 void StageContext::EnterStage(const std::string& name, const Value& params, double time_s) {
@@ -112,6 +126,7 @@ void StageContext::ResetRun() {
   poses_.clear();
   features_ = Value::Map();
   errors_ = Value::Map();
+  camera_requests_.clear();
   stage_name_.clear();
 }
 

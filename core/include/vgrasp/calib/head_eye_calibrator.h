@@ -46,6 +46,7 @@ struct HeadEyeSampleResidual {
   double rotation_deg = 0;
   double translation_mm = 0;
   Eigen::Vector3d translation_error_mm = Eigen::Vector3d::Zero();  // in base (x, y, z)
+  Eigen::Vector3d rotation_error_deg = Eigen::Vector3d::Zero();    // rotation vector, base axes
 };
 
 struct HeadEyeResult {

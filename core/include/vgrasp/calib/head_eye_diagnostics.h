@@ -82,11 +82,17 @@ std::vector<HeadEyeSampleResidual> HeadEyeResiduals(const std::vector<HeadEyeSam
 void FinishHeadEyeResult(const std::vector<HeadEyeSample>& samples, HeadEyeResult* result,
                          bool keep_base_pattern = false);
 
-// Samples whose rotation or translation residual is far above the others:
-// residual > median + k · 1.4826 · MAD of that residual, and > 3x the median
-// (so noise-free data flag nothing). Unit-free: each residual is compared with
-// its own kind.
+// Samples whose rotation or translation residual is far above the others.
+// Each kind separately (so the test is unit-free): a robust noise scale
+// σ̂ = 1.4826 · MAD of the 3n residual components (about each axis's median),
+// then sample i is flagged when ‖r_i − median‖² / σ̂² exceeds the χ² quantile
+// with 3 degrees of freedom at 1 − alpha/n (Bonferroni: clean Gaussian data
+// raise a false warning with probability about alpha), and its residual is
+// above 0.01 (° or mm; noise-free data flag nothing).
 std::vector<int> FindOutlierSamples(const std::vector<HeadEyeSampleResidual>& residuals,
-                                    double k = 5.0);
+                                    double alpha = 0.01);
+
+// Quantile of the χ² distribution with `dof` degrees of freedom (p in (0, 1)).
+double ChiSquareQuantile(double p, int dof);
 
 }  // namespace vgrasp

@@ -17,6 +17,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -69,6 +70,13 @@ class Engine {
     uint64_t seed = 1;
     ControllerMaker make_controller;   // default: registry
     ComponentMaker make_component;     // default: registry
+    // Tracking windows and on-demand frames (scenario `perception.camera_windows`,
+    // default on): each cycle the stages' camera requests (StageContext::
+    // RequestCamera, made by stages::Look) go to RobotBackend::SetCameraHints, so
+    // a simulator renders only the cameras looked at, only around the last
+    // detection. Off: every camera the stage requires, whole, at its own rate
+    // (the console turns it off to show full images).
+    bool camera_windows = true;
 
     // Everything from a scenario: backend `backend.name` with the scenario as
     // parameters, the believed model, `task:` (stages, safety, control_period_s,
@@ -85,6 +93,9 @@ class Engine {
   const Scheduler& scheduler() const { return *scheduler_; }
   EngineState state() const { return state_.load(); }
   double control_period_s() const { return period_s_; }
+  bool camera_windows() const { return camera_windows_; }
+  // The hints last sent to the backend (empty: none / full frames).
+  const std::map<std::string, CameraHint>& camera_hints() const { return hints_sent_; }
 
   // Thread-safe commands.
   void Start();   // idle/paused → running
@@ -111,6 +122,7 @@ class Engine {
   Command Resolve(const ControlIntent& intent, const Observation& obs) const;
   void ApplyAndAdvance(const Command& command);
   void PublishState();
+  void SendCameraHints(const Observation& obs, const StageSpec& spec, bool clear);
 
   std::unique_ptr<RobotBackend> backend_;
   RobotModel model_;
@@ -124,6 +136,8 @@ class Engine {
   double max_time_s_;
   uint64_t seed_;
   std::vector<int> arms_;
+  bool camera_windows_ = true;
+  std::map<std::string, CameraHint> hints_sent_;
 
   mutable std::mutex cycle_mutex_;  // one cycle / reset at a time
   std::mutex wait_mutex_;

@@ -13,6 +13,7 @@
 // Timeout (watchdog) → the task fails (safely: the engine stops the robot).
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,10 @@ struct StageSpec {
   double timeout_s = 120;  // watchdog; <= 0: none
   std::string fallback;    // stage to go back to on kLost/kFailed ("" = none)
   int max_retries = 3;     // fallbacks allowed from this stage per run
+  // Tracking windows only (perception.camera_windows): a camera in which this
+  // stage's detector currently finds nothing gets at most this many frames per
+  // second (a camera watched only for a completion check). Absent: its own rate.
+  std::map<std::string, double> unseen_camera_rate_hz;
 };
 
 // Parses `task.stages`; throws Error(kConfig) listing every problem (unknown

@@ -14,12 +14,14 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "vgrasp/engine/frame_tree.h"
 #include "vgrasp/engine/robot_model.h"
+#include "vgrasp/image.h"
 #include "vgrasp/io/value.h"
 #include "vgrasp/perception/feature_detector.h"
 #include "vgrasp/perception/pose_estimator.h"
@@ -79,11 +81,27 @@ class StageContext {
   Value& features() { return features_; }
   Value& errors() { return errors_; }
 
+  // Tracking windows (perception.camera_windows): a stage that reads a camera
+  // says so each cycle, with the window its next frame needs (nullopt = the
+  // whole image, e.g. nothing found yet / target lost) and whether its target is
+  // currently seen there. Several requests for one camera in a cycle merge (union;
+  // any whole-image request wins). stages::Look() does this for every detection.
+  // The engine turns the requests into RobotBackend::SetCameraHints; with windows
+  // off it ignores them (camera_windows() is then false).
+  struct CameraRequest {
+    std::optional<ImageRect> window;
+    bool target_seen = true;
+  };
+  void RequestCamera(const std::string& camera, const std::optional<ImageRect>& window, bool target_seen = true);
+  const std::map<std::string, CameraRequest>& camera_requests() const { return camera_requests_; }
+  bool camera_windows() const { return camera_windows_; }
+
   // --- engine side ---
   void BeginCycle(const FrameTree& frames, double time_s, double dt_s);
   void EnterStage(const std::string& name, const Value& params, double time_s);
   void SetArms(std::vector<int> arms) { arms_ = std::move(arms); }
   void SetTask(Value task) { task_ = std::move(task); }
+  void SetCameraWindows(bool on) { camera_windows_ = on; }
   void ResetRun();
   FrameTree& mutable_frames() { return frames_; }
 
@@ -101,6 +119,8 @@ class StageContext {
   Value memory_ = Value::Map();
   std::map<std::string, Transform> poses_;
   Value features_ = Value::Map(), errors_ = Value::Map();
+  std::map<std::string, CameraRequest> camera_requests_;
+  bool camera_windows_ = false;
 };
 
 }  // namespace vgrasp

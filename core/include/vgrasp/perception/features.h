@@ -34,6 +34,11 @@ struct Quad {
   int occluded_index = -1;                       // which one (0..3), or -1
   double area_px = 0;                            // quad area (real pixels)
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  // of the colour blob (px)
+  // The sub-pixel edge samples (ideal = undistorted pixels) each side was fitted
+  // to, side i running from corners[i] to corners[(i + 1) % 4]; empty when the
+  // corners did not come from an edge fit (e.g. given on the command line).
+  // shape_constraint_stereo refines on them (point-to-line distances).
+  std::array<std::vector<Eigen::Vector2d>, 4> side_points;
 };
 
 struct Features {

@@ -28,6 +28,23 @@ struct GroundTruth {
   std::map<std::string, bool> flags;         // "grasped_left", ...
 };
 
+// What the consumers of a camera need from its next frames.
+struct CameraHint {
+  // Only this region will be read (the tracking window around the last
+  // detection): a backend may read out / render just that and mark the frame's
+  // Image::valid. nullopt = the whole image.
+  std::optional<ImageRect> window;
+  // false: nobody looked at this camera in the last cycle; its frames may be skipped.
+  bool wanted = true;
+  // > 0: at most one frame per this many seconds (a camera watched only for a
+  // mark to appear); 0 = the camera's own rate.
+  double min_period_s = 0;
+  bool operator==(const CameraHint& o) const {
+    return window == o.window && wanted == o.wanted && min_period_s == o.min_period_s;
+  }
+  bool operator!=(const CameraHint& o) const { return !(*this == o); }
+};
+
 class RobotBackend : public Component {
  public:
   static constexpr const char* kKind = kind::kRobotBackend;
@@ -47,6 +64,12 @@ class RobotBackend : public Component {
   // Hint from the engine: only these cameras are needed from now on (empty = all),
   // so a simulator may skip rendering the others. Default: ignored.
   virtual void SetActiveCameras(const std::vector<std::string>& /*cameras*/) {}
+
+  // Hint from the engine (perception.camera_windows, docs/architecture.md "Tracking
+  // windows"): per camera, what its next frames need. Replaces the previous hints;
+  // a camera without an entry is delivered whole at its own rate. Default: ignored
+  // (a backend that ignores it delivers full frames, which is always correct).
+  virtual void SetCameraHints(const std::map<std::string, CameraHint>& /*hints*/) {}
 };
 
 }  // namespace vgrasp
