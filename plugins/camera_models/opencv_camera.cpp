@@ -133,9 +133,22 @@ Eigen::Vector3d OpenCvCamera::Unproject(const Eigen::Vector2d& pixel) const {
   // quadratically, so that is a handful of steps from the undistorted guess).
   const Eigen::Vector2d target((pixel.x() - p_[2]) / p_[0], (pixel.y() - p_[3]) / p_[1]);
   const double floor = 4e-16 * std::max(1.0, target.norm());
+  // Start from one fixed-point step of the inverse (OpenCV's undistortPoints
+  // iteration): remove the tangential term, divide by the radial factor at the
+  // target. It saves about two Newton steps on typical lenses.
   Eigen::Vector2d x = target;
+  {
+    const double k1 = p_[4], k2 = p_[5], p1 = p_[6], p2 = p_[7], k3 = p_[8], k4 = p_[9], k5 = p_[10], k6 = p_[11];
+    const double r2 = x.squaredNorm(), r4 = r2 * r2, r6 = r4 * r2;
+    const double rad = (1 + k1 * r2 + k2 * r4 + k3 * r6) / (1 + k4 * r2 + k5 * r4 + k6 * r6);
+    const Eigen::Vector2d tangential(2 * p1 * x.x() * x.y() + p2 * (r2 + 2 * x.x() * x.x()),
+                                     p1 * (r2 + 2 * x.y() * x.y()) + 2 * p2 * x.x() * x.y());
+    const Eigen::Vector2d guess = (target - tangential) / rad;
+    if (rad > 0 && guess.allFinite()) x = guess;
+  }
   Eigen::Matrix2d J;
   Eigen::Vector2d r = DistortNormalized(x, &J, nullptr) - target;
+
   double e = r.norm();
   for (int it = 0; it < 50 && e > floor; ++it) {
     const double det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
