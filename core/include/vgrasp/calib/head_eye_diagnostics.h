@@ -83,12 +83,13 @@ void FinishHeadEyeResult(const std::vector<HeadEyeSample>& samples, HeadEyeResul
                          bool keep_base_pattern = false);
 
 // Samples whose rotation or translation residual is far above the others.
-// Each kind separately (so the test is unit-free): a robust noise scale
-// σ̂ = 1.4826 · MAD of the 3n residual components (about each axis's median),
-// then sample i is flagged when ‖r_i − median‖² / σ̂² exceeds the χ² quantile
-// with 3 degrees of freedom at 1 − alpha/n (Bonferroni: clean Gaussian data
-// raise a false warning with probability about alpha), and its residual is
-// above 0.01 (° or mm; noise-free data flag nothing).
+// Each kind separately (so the test is unit-free), three steps: gross outliers
+// are set aside with a robust scale (1.4826 · MAD of the components); each sample
+// is then tested against the other samples' covariance (leave-one-out, a scaled
+// F(3, m − 3) bound at 1 − alpha/n, Bonferroni over the samples; with fewer than
+// 6 others a bound valid for any covariance shape); and it must also be 3x the
+// median residual and above 0.01 (° or mm), so noise-free data flag nothing.
+// Details: head_eye_diagnostics.cpp.
 std::vector<int> FindOutlierSamples(const std::vector<HeadEyeSampleResidual>& residuals,
                                     double alpha = 0.01);
 
