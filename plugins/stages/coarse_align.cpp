@@ -45,23 +45,6 @@ ParamSchema CoarseAlignStage::Schema() {
 
 namespace {
 
-// Mean of rigid transforms (translations averaged; rotations by the normalised
-// quaternion mean, fine for samples a few degrees apart).
-Transform MeanTransform(const std::deque<Transform>& Ts) {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  Eigen::Vector4d q = Eigen::Vector4d::Zero();
-  const Eigen::Quaterniond q0(Ts.front().linear());
-  for (const auto& T : Ts) {
-    p += T.translation();
-    Eigen::Quaterniond qi(T.linear());
-    if (qi.dot(q0) < 0) qi.coeffs() *= -1;
-    q += qi.coeffs();
-  }
-  Eigen::Quaterniond qm;
-  qm.coeffs() = q.normalized();
-  return MakeTransform(qm.toRotationMatrix(), p / static_cast<double>(Ts.size()));
-}
-
 Transform Blend(const Transform& old_T, const Transform& new_T, double a) {
   const Eigen::Quaterniond q = Eigen::Quaterniond(old_T.linear()).slerp(a, Eigen::Quaterniond(new_T.linear()));
   return MakeTransform(q.toRotationMatrix(), (1 - a) * old_T.translation() + a * new_T.translation());
@@ -167,7 +150,7 @@ StageOutput CoarseAlignStage::Step(StageContext& ctx, const Observation& obs) {
   if (mode_ == Mode::kSettle) {
     ctx.errors().Set("settle_samples", static_cast<int64_t>(settle_.size()));
     if (static_cast<int64_t>(settle_.size()) >= p_.At("settle_samples").AsInt()) {
-      ctx.poses()["T_base_valve"] = MeanTransform(settle_);
+      ctx.poses()["T_base_valve"] = MeanTransform({settle_.begin(), settle_.end()});
       ctx.poses()["T_world_valve"] = frames.T_base("world").inverse() * ctx.poses()["T_base_valve"];
       mode_ = Mode::kArms;
       mode_start_s_ = t;

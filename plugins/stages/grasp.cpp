@@ -45,23 +45,6 @@ ParamSchema GraspStage::Schema() {
 }
 
 namespace {
-// Mean pose: translations averaged, rotations by the normalised quaternion mean
-// (the samples are within a few degrees of each other).
-Transform MeanPose(const std::vector<Transform>& Ts) {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  Eigen::Vector4d q = Eigen::Vector4d::Zero();
-  const Eigen::Quaterniond q0(Ts.front().linear());
-  for (const auto& T : Ts) {
-    p += T.translation();
-    Eigen::Quaterniond qi(T.linear());
-    if (qi.dot(q0) < 0) qi.coeffs() *= -1;
-    q += qi.coeffs();
-  }
-  Eigen::Quaterniond qm(q[3], q[0], q[1], q[2]);
-  qm.normalize();
-  return MakeTransform(qm.toRotationMatrix(), p / static_cast<double>(Ts.size()));
-}
-
 Eigen::Vector3d Vec3Param(const Value& v) {
   const auto d = v.AsDoubleList();
   if (d.size() != 3) v.Fail("expected 3 numbers");
@@ -91,7 +74,7 @@ void GraspStage::Enter(StageContext& ctx) {
       anchored.push_back(ctx.frames().T_base(std::string("hand_") + ArmName(arm)) * T_valve_hand.inverse());
     }
     if (!anchored.empty()) {
-      T_base_valve_ = MeanPose(anchored);
+      T_base_valve_ = MeanTransform(anchored);
       axis_source_ = "hands (taught pre-grasp poses)";
     }
   }

@@ -218,6 +218,21 @@ Transform ValveFrameFromRect(const Transform& T_base_rect) {
   return MakeTransform(R, T_base_rect.translation());
 }
 
+Transform MeanTransform(const std::vector<Transform>& Ts) {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();
+  const Eigen::Quaterniond q0(Ts.front().linear());
+  for (const auto& T : Ts) {
+    p += T.translation();
+    Eigen::Quaterniond qi(T.linear());
+    if (qi.dot(q0) < 0) qi.coeffs() *= -1;  // one hemisphere
+    q += qi.coeffs();
+  }
+  Eigen::Quaterniond qm;
+  qm.coeffs() = q.normalized();
+  return MakeTransform(qm.toRotationMatrix(), p / static_cast<double>(Ts.size()));
+}
+
 Transform TransformParam(const Value& v) {
   if (v.IsList()) return ReadTransform(v);
   std::vector<double> p = v.Has("p_mm") ? v.At("p_mm").AsDoubleList() : std::vector<double>{0, 0, 0};

@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vgrasp/control/stage_controller.h"
 #include "vgrasp/engine/stage_context.h"
@@ -98,6 +99,10 @@ Eigen::Vector2d NeckTrack(const RobotModel& model, const Eigen::Vector2d& neck_q
 // mark normal (away from the robot), y = "down" (−z_base projected on the mark
 // plane), x = y × z. Removes the in-plane ambiguity of a square mark.
 Transform ValveFrameFromRect(const Transform& T_base_rect);
+
+// Mean of nearby rigid transforms: translations averaged, rotations by the
+// normalised quaternion mean (fine for samples a few degrees apart). Not empty.
+Transform MeanTransform(const std::vector<Transform>& Ts);
 
 // A transform parameter: 4x4 / 3x4 matrix, or {p_mm: [x,y,z], rpy_deg: [r,p,y]}
 // (R = Rz(y)·Ry(p)·Rx(r)).
