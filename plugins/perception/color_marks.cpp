@@ -19,7 +19,9 @@ class ColorMarks : public FeatureDetector {
         min_area_px_(p.GetDouble("min_area_px", 30)),
         morph_px_(static_cast<int>(p.GetInt("morph_px", 1))),
         step_(static_cast<int>(p.GetInt("coarse_step", 4))),
-        max_blobs_(static_cast<int>(p.GetInt("max_blobs", 8))) {}
+        max_blobs_(static_cast<int>(p.GetInt("max_blobs", 8))) {
+    PrepareColor(color_);  // the colour table, built once per process (not on the first frame)
+  }
 
   Features Detect(const Image& image, const CameraModel*) const override {
     Features f;

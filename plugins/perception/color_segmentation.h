@@ -25,10 +25,26 @@ struct ColorSpec {
   static ColorSpec From(const Value& params);  // throws Error(kConfig) naming the key
 };
 
+// Membership of one BGR pixel: the defining HSV test (OpenCV's 8-bit S and V,
+// hue in degrees), and the table-driven one the masks use (same answer for
+// every colour; tests/perception/test_color_lut.cpp checks all 2^24).
+bool InColorExact(const ColorSpec& c, const uint8_t* bgr);
+bool InColorFast(const ColorSpec& c, const uint8_t* bgr);
+// Builds (once per process and colour parameter set, ~35 ms) the table behind
+// InColorFast and the masks, so the first frame does not pay for it.
+void PrepareColor(const ColorSpec& c);
 // 0/255 mask of pixels of the colour.
 cv::Mat ColorMask(const cv::Mat& bgr, const ColorSpec& c);
+// The same into *mask (reallocated only when its size or type differ).
+void ColorMask(const cv::Mat& bgr, const ColorSpec& c, cv::Mat* mask);
 // Float image: projection of (R, G, B) on the hue's chroma direction (high inside).
 cv::Mat ColorScore(const cv::Mat& bgr, const ColorSpec& c);
+void ColorScore(const cv::Mat& bgr, const ColorSpec& c, cv::Mat* out);
+// A rows x cols matrix over a per-thread buffer that grows but is never freed
+// (no allocation or page faults per frame). Valid until the next call with the
+// same slot on this thread; contents undefined.
+enum ScratchSlot { kScratchFineMask, kScratchFineLabels, kScratchScore, kScratchSlots };
+cv::Mat ScratchMat(int slot, int rows, int cols, int type);
 // Candidate regions (full-resolution rectangles, padded, merged) from a pass over
 // every `step`-th pixel. Regions smaller than min_area_px/4 are dropped.
 // `valid` (tracking window, Image::ValidRect(); empty = the whole image): only

@@ -177,6 +177,7 @@ class RectVertices : public FeatureDetector {
     p_.occlusion_px = p.GetDouble("occlusion_px", p_.occlusion_px);
     p_.min_side_px = p.GetDouble("min_side_px", p_.min_side_px);
     p_.edge_window_px = p.GetDouble("edge_window_px", p_.edge_window_px);
+    PrepareColor(p_.color);
   }
 
   Features Detect(const Image& image, const CameraModel* camera) const override {
@@ -340,8 +341,12 @@ class RectVertices : public FeatureDetector {
     // 5. Sub-pixel side fits. Score image over the blob's neighbourhood.
     const cv::Rect area = cv::Rect(c.bbox.x - 8, c.bbox.y - 8, c.bbox.width + 16, c.bbox.height + 16) &
                           cv::Rect(0, 0, bgr.cols, bgr.rows);
-    const cv::Mat score = ColorScore(bgr(area), p_.color);
+    cv::Mat score = ScratchMat(kScratchScore, area.height, area.width, CV_32F);
+    ColorScore(bgr(area), p_.color, &score);
     const Eigen::Vector2d off(area.x, area.y);
+    const float* const score_data = score.ptr<float>();
+    const size_t score_step = score.step1();
+    const int score_cols = score.cols, score_rows = score.rows;
     std::array<Line, 4> fitted;
     std::array<std::vector<Eigen::Vector2d>, 4> fitted_points;
     double ss = 0;
@@ -399,9 +404,25 @@ class RectVertices : public FeatureDetector {
         float prof[kS];
         bool ok = true;
         {
+          // The sample positions (accumulated exactly as before), a bounds check
+          // for the whole profile at once (Bilinear's per-sample test: 0 ≤ x <
+          // cols − 1; written so that NaN fails), then the interpolation
+          // without per-sample tests (x, y ≥ 0, so truncation is floor) — the
+          // same float arithmetic as Bilinear, hence the same values.
           const Eigen::Vector2d x0 = qr - 3.0 * nr - off, dx = kStep * nr;
+          double xs[kS], ys[kS];
           double x = x0.x(), y = x0.y();
-          for (int jj = 0; jj < kS && ok; ++jj, x += dx.x(), y += dx.y()) prof[jj] = Bilinear(score, x, y, &ok);
+          for (int jj = 0; jj < kS; ++jj, x += dx.x(), y += dx.y()) xs[jj] = x, ys[jj] = y;
+          const double xmax = score_cols - 1, ymax = score_rows - 1;
+          for (int jj = 0; jj < kS && ok; ++jj)
+            ok = xs[jj] >= 0 && xs[jj] < xmax && ys[jj] >= 0 && ys[jj] < ymax;
+          for (int jj = 0; jj < kS && ok; ++jj) {
+            const int ix = static_cast<int>(xs[jj]), iy = static_cast<int>(ys[jj]);
+            const float fx = static_cast<float>(xs[jj] - ix), fy = static_cast<float>(ys[jj] - iy);
+            const float* r0 = score_data + static_cast<size_t>(iy) * score_step;
+            const float* r1 = r0 + score_step;
+            prof[jj] = (1 - fy) * ((1 - fx) * r0[ix] + fx * r0[ix + 1]) + fy * ((1 - fx) * r1[ix] + fx * r1[ix + 1]);
+          }
         }
         if (!ok) continue;
         const double A = (prof[0] + prof[1] + prof[2]) / 3.0;               // inside

@@ -109,6 +109,15 @@ void AccuracyTable(bool quick) {
             const Pair p = RenderPair(rig, T, w, h, noise, 1000 + k);
             const Features fl = det->Detect(p.left_img, rig.left.get());
             const Features fr = det->Detect(p.right_img, rig.right.get());
+            if (std::getenv("BENCH_CORNERS")) {  // bit-exact dump: identity checks of speed work
+              for (const Features* f : {&fl, &fr}) {
+                for (const Blob& b : f->blobs)
+                  std::printf("blob %.17g %.17g %.17g %.17g\n", b.centroid.x(), b.centroid.y(), b.area_px, b.angle_rad);
+                for (const Quad& q : f->quads)
+                  for (const auto& c : q.corners) std::printf("corner %.17g %.17g\n", c.x(), c.y());
+                std::printf("message %s\n", f->message.c_str());
+              }
+            }
             if (fl.quads.empty() || fr.quads.empty()) {
               ++fail;
               continue;

@@ -24,3 +24,7 @@ add_dependencies(perception_sim perception)
 if(TARGET camera_models)
   add_dependencies(perception_sim camera_models)
 endif()
+# The colour table (HsvLut) against the exact HSV test on all 2^24 colours:
+# color_segmentation.cpp is compiled in (internal to the plugin).
+vgrasp_add_test(perception_color_lut SOURCES test_color_lut.cpp
+                ${PROJECT_SOURCE_DIR}/plugins/perception/color_segmentation.cpp LINK opencv_core opencv_imgproc)
