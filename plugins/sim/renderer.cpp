@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -472,10 +473,49 @@ inline void HitPlanarSamples(const Prep& q, int c, const float* __restrict xs, c
   }
 }
 
+#if defined(__SSE2__)
+// HitCylinder() for four sub-sample rays with the nearest-hit update: the same
+// IEEE operations in the same order, lanes selected instead of branches, so
+// bit-identical to the scalar Hit() loop.
+inline void HitCylinderSamples4(const Prep& q, int c, const float* xs, const float* ys, float* sd, int* sw) {
+  const __m128 x = _mm_loadu_ps(xs), y = _mm_loadu_ps(ys);
+  auto dot = [&](const float* a) {
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(a[0]), x), _mm_mul_ps(_mm_set1_ps(a[1]), y)),
+                      _mm_set1_ps(a[2]));
+  };
+  const float Ox = -q.ex_o, Oy = -q.ey_o, Oz = -q.ez_o;
+  const __m128 Dx = dot(q.ex), Dy = dot(q.ey), Dz = dot(q.ez);
+  const __m128 A = _mm_add_ps(_mm_mul_ps(Dx, Dx), _mm_mul_ps(Dy, Dy));
+  const __m128 B = _mm_mul_ps(_mm_set1_ps(2.f), _mm_add_ps(_mm_mul_ps(_mm_set1_ps(Ox), Dx), _mm_mul_ps(_mm_set1_ps(Oy), Dy)));
+  const __m128 C = _mm_set1_ps(Ox * Ox + Oy * Oy - q.r * q.r);
+  const __m128 disc = _mm_sub_ps(_mm_mul_ps(B, B), _mm_mul_ps(_mm_mul_ps(_mm_set1_ps(4.f), A), C));
+  // !(A < 1e-12) and !(disc < 0): NaNs go on, as in the scalar code.
+  const __m128 ok = _mm_and_ps(_mm_cmpnlt_ps(A, _mm_set1_ps(1e-12f)), _mm_cmpnlt_ps(disc, _mm_setzero_ps()));
+  if (_mm_movemask_ps(ok) == 0) return;
+  auto sel = [](__m128 m, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)); };
+  const __m128 sq = _mm_sqrt_ps(_mm_and_ps(ok, disc));
+  const __m128 twoA = sel(ok, _mm_mul_ps(_mm_set1_ps(2.f), A), _mm_set1_ps(1.f));
+  const __m128 nB = _mm_xor_ps(B, _mm_set1_ps(-0.f));
+  const __m128 t1 = _mm_div_ps(_mm_sub_ps(nB, sq), twoA), t2 = _mm_div_ps(_mm_add_ps(nB, sq), twoA);
+  const __m128 vOz = _mm_set1_ps(Oz), vlen = _mm_set1_ps(q.len), vnear = _mm_set1_ps(kNear), z = _mm_setzero_ps();
+  const __m128 h1 = _mm_add_ps(vOz, _mm_mul_ps(t1, Dz)), h2 = _mm_add_ps(vOz, _mm_mul_ps(t2, Dz));
+  const __m128 v1 = _mm_and_ps(_mm_and_ps(ok, _mm_cmpgt_ps(t1, vnear)), _mm_and_ps(_mm_cmpge_ps(h1, z), _mm_cmple_ps(h1, vlen)));
+  const __m128 v2 = _mm_and_ps(_mm_and_ps(ok, _mm_cmpgt_ps(t2, vnear)), _mm_and_ps(_mm_cmpge_ps(h2, z), _mm_cmple_ps(h2, vlen)));
+  const __m128 t = sel(v1, t1, sel(v2, t2, _mm_set1_ps(kInf)));
+  const __m128 dold = _mm_loadu_ps(sd);
+  const __m128 closer = _mm_cmplt_ps(t, dold);
+  _mm_storeu_ps(sd, sel(closer, t, dold));
+  const __m128i cm = _mm_castps_si128(closer);
+  const __m128i wold = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sw));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(sw),
+                   _mm_or_si128(_mm_and_si128(cm, _mm_set1_epi32(c)), _mm_andnot_si128(cm, wold)));
+}
+#endif
+
 // Per-thread scratch buffers, reused between frames (no allocations, no page
 // faults per frame), reached through one thread-local lookup per frame.
 struct Scratch {
-  std::vector<int> region;
+  std::vector<int, NoInitAllocator<int>> region;  // no memset: every pixel of R is written
   std::vector<std::vector<int>> tile_cands;
   std::vector<uint8_t> tile_uniform;
   std::vector<float> noise_lut, noise_lut_aa;
@@ -483,7 +523,7 @@ struct Scratch {
   std::vector<uint32_t> edge_list;
   std::vector<float> depth;
   std::vector<int> who;
-  std::vector<float> rgb, blur_one;
+  RayVector rgb, blur_one;  // float buffers without memset, huge pages
 };
 
 Scratch& ThreadScratch() {
@@ -531,7 +571,7 @@ void CullOccluded(const std::vector<Prep>& preps, const float* tb, std::vector<i
 // the pixels in `R` only (a tracking window; the whole image for a full frame).
 // Pixels of `rgb` outside R are left as they were.
 void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_world_cam,
-                  const RenderOptions& opt, std::vector<float>& rgb, const ImageRect& R) {
+                  const RenderOptions& opt, RayVector& rgb, const ImageRect& R) {
   Scratch& scratch = ThreadScratch();
   const int W = table.width, H = table.height;
   static const bool stats = std::getenv("VGRASP_SIM_RENDER_STATS") != nullptr;
@@ -551,7 +591,7 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
   // Every pixel of R is written below, so buffers only grow (scratch reused per
   // thread; cameras of different sizes share it without clearing).
   if (rgb.size() < static_cast<size_t>(W) * H * 3) rgb.resize(static_cast<size_t>(W) * H * 3);
-  std::vector<int>& region = scratch.region;
+  auto& region = scratch.region;
   if (region.size() < static_cast<size_t>(W) * H) region.resize(static_cast<size_t>(W) * H);
   const size_t n_tiles = static_cast<size_t>(table.tiles_x) * table.tiles_y;
   // Candidate lists per tile; reused between frames (no allocations per frame).
@@ -675,7 +715,54 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
               // Branch-free form of HitCylinder (both roots, selects), so it vectorises.
               const float Ox = -ex_o, Oy = -ey_o, Oz = -ez_o, r2 = p.r * p.r, len = p.len;
               const float C = Ox * Ox + Oy * Oy - r2;
-              for (int i = 0; i < tw; ++i) {
+              int i = 0;
+#if defined(__SSE2__)
+              // GCC leaves the loop below scalar (sqrt and selects): four rays at
+              // a time, the same IEEE operations in the same order (bit-identical).
+              {
+                const __m128 vex0 = _mm_set1_ps(ex0), vex1 = _mm_set1_ps(ex1), vex2 = _mm_set1_ps(ex2);
+                const __m128 vey0 = _mm_set1_ps(ey0), vey1 = _mm_set1_ps(ey1), vey2 = _mm_set1_ps(ey2);
+                const __m128 vez0 = _mm_set1_ps(ez0), vez1 = _mm_set1_ps(ez1), vez2 = _mm_set1_ps(ez2);
+                const __m128 vOx = _mm_set1_ps(Ox), vOy = _mm_set1_ps(Oy), vOz = _mm_set1_ps(Oz);
+                const __m128 vC = _mm_set1_ps(C), vlen = _mm_set1_ps(len), vzero = _mm_setzero_ps();
+                const __m128 vtwo = _mm_set1_ps(2.f), vfour = _mm_set1_ps(4.f), vhalf = _mm_set1_ps(0.5f);
+                const __m128 vone = _mm_set1_ps(1.f), veps = _mm_set1_ps(1e-12f), vnear = _mm_set1_ps(kNear);
+                const __m128 vinf = _mm_set1_ps(kInf), vsign = _mm_set1_ps(-0.f);
+                const __m128i vc = _mm_set1_epi32(c);
+                auto sel = [](__m128 m, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)); };
+                for (; i + 4 <= tw; i += 4) {
+                  const __m128 x = _mm_loadu_ps(rx + i), y = _mm_loadu_ps(ry + i);
+                  const __m128 Dx = _mm_add_ps(_mm_add_ps(_mm_mul_ps(vex0, x), _mm_mul_ps(vex1, y)), vex2);
+                  const __m128 Dy = _mm_add_ps(_mm_add_ps(_mm_mul_ps(vey0, x), _mm_mul_ps(vey1, y)), vey2);
+                  const __m128 Dz = _mm_add_ps(_mm_add_ps(_mm_mul_ps(vez0, x), _mm_mul_ps(vez1, y)), vez2);
+                  const __m128 A = _mm_add_ps(_mm_mul_ps(Dx, Dx), _mm_mul_ps(Dy, Dy));
+                  const __m128 B = _mm_mul_ps(vtwo, _mm_add_ps(_mm_mul_ps(vOx, Dx), _mm_mul_ps(vOy, Dy)));
+                  const __m128 disc = _mm_sub_ps(_mm_mul_ps(B, B), _mm_mul_ps(_mm_mul_ps(vfour, A), vC));
+                  const __m128 ok = _mm_and_ps(_mm_cmpge_ps(disc, vzero), _mm_cmpgt_ps(A, veps));
+                  if (_mm_movemask_ps(ok) == 0) continue;  // no ray of the four meets the tube
+                  const __m128 sq = _mm_sqrt_ps(_mm_and_ps(ok, disc));
+                  const __m128 inv2a = _mm_div_ps(vhalf, sel(ok, A, vone));
+                  const __m128 nB = _mm_xor_ps(B, vsign);
+                  const __m128 t1 = _mm_mul_ps(_mm_sub_ps(nB, sq), inv2a);
+                  const __m128 t2 = _mm_mul_ps(_mm_add_ps(nB, sq), inv2a);
+                  const __m128 h1 = _mm_add_ps(vOz, _mm_mul_ps(t1, Dz));
+                  const __m128 h2 = _mm_add_ps(vOz, _mm_mul_ps(t2, Dz));
+                  const __m128 v1 = _mm_and_ps(_mm_and_ps(ok, _mm_cmpgt_ps(t1, vnear)),
+                                               _mm_and_ps(_mm_cmpge_ps(h1, vzero), _mm_cmple_ps(h1, vlen)));
+                  const __m128 v2 = _mm_and_ps(_mm_and_ps(ok, _mm_cmpgt_ps(t2, vnear)),
+                                               _mm_and_ps(_mm_cmpge_ps(h2, vzero), _mm_cmple_ps(h2, vlen)));
+                  const __m128 t = sel(v1, t1, sel(v2, t2, vinf));
+                  const __m128 dold = _mm_loadu_ps(d + i);
+                  const __m128 closer = _mm_cmplt_ps(t, dold);
+                  _mm_storeu_ps(d + i, sel(closer, t, dold));
+                  const __m128i wold = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + i));
+                  const __m128i cm = _mm_castps_si128(closer);
+                  _mm_storeu_si128(reinterpret_cast<__m128i*>(w + i),
+                                   _mm_or_si128(_mm_and_si128(cm, vc), _mm_andnot_si128(cm, wold)));
+                }
+              }
+#endif
+              for (; i < tw; ++i) {
                 const float x = rx[i], y = ry[i];
                 const float Dx = ex0 * x + ex1 * y + ex2, Dy = ey0 * x + ey1 * y + ey2;
                 const float Dz = ez0 * x + ez1 * y + ez2;
@@ -874,10 +961,10 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
   uint8_t* __restrict edge_p = edge.data();
   const int* __restrict region_p = region.data();
   const int ru1 = R.x2(), rv1 = R.y2();
-  auto mark = [&](size_t p) {
+  auto mark = [&](size_t p) __attribute__((always_inline)) {
     if (!edge_p[p]) edge_p[p] = 1, edge_list.push_back(static_cast<uint32_t>(p));
   };
-  auto check = [&](int u, int v) {
+  auto check = [&](int u, int v) __attribute__((always_inline)) {  // GCC kept it out of line
     const size_t p = static_cast<size_t>(v) * W + u;
     if (u + 1 < ru1 && region_p[p] != region_p[p + 1]) mark(p), mark(p + 1);
     if (v + 1 < rv1 && region_p[p] != region_p[p + W]) mark(p), mark(p + W);
@@ -936,8 +1023,8 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
     const size_t p = pix;
     const int v = static_cast<int>(p / W), u = static_cast<int>(p % W);
     const std::vector<int>& cand = tile_cands[(v / RayTable::kTile) * table.tiles_x + u / RayTable::kTile];
-    const float* __restrict xs = &table.sx[p * S];
-    const float* __restrict ys = &table.sy[p * S];
+    const float* __restrict xs = &table.sx[table.SampleIndex(u, v)];
+    const float* __restrict ys = &table.sy[table.SampleIndex(u, v)];
     // Nearest hit per sub-sample, one candidate at a time over the S samples
     // (first candidate wins ties, as in the visibility pass).
     std::fill(sd, sd + S, kInf);
@@ -956,7 +1043,12 @@ void RenderLinear(const Scene& scene, const RayTable& table, const Transform& T_
             }
         }
       } else {
-        for (int k = 0; k < S; ++k) {
+        int k = 0;
+#if defined(__SSE2__)
+        if (q.kind == ShapeKind::kCylinder)
+          for (; k + 4 <= S; k += 4) HitCylinderSamples4(q, c, xs + k, ys + k, sd + k, sw + k);
+#endif
+        for (; k < S; ++k) {
           const float t = Hit(q, xs[k], ys[k]);
           if (t < sd[k]) sd[k] = t, sw[k] = c;
         }
@@ -1053,10 +1145,11 @@ RayTable RayTable::Layout(const CameraModel& camera, int samples) {
     t.sub_offsets.push_back(static_cast<float>((k + 0.5) / samples - 0.5));
     t.sub_offsets.push_back(static_cast<float>((perm[k] + 0.5) / samples - 0.5));
   }
-  t.sx.resize(n * samples);
-  t.sy.resize(n * samples);
   t.tiles_x = (t.width + kTile - 1) / kTile;
   t.tiles_y = (t.height + kTile - 1) / kTile;
+  const size_t n_tile_px = static_cast<size_t>(t.tiles_x) * t.tiles_y * kTile * kTile;
+  t.sx.resize(n_tile_px * samples);  // tile-major, see SampleIndex
+  t.sy.resize(n_tile_px * samples);
   t.tile_bounds.assign(static_cast<size_t>(t.tiles_x) * t.tiles_y * 4, 0.f);
   return t;
 }
@@ -1091,34 +1184,86 @@ void RayTable::ComputeCentres(const CameraModel& camera, int tile, bool exact_bo
   }
   float* tb = const_cast<float*>(&tile_bounds[static_cast<size_t>(tile) * 4]);
   if (exact_bounds) {
+    ComputeSamples(camera, tile);  // from the centres just computed
     for (int v = v0; v < v1; ++v)
       for (int u = u0; u < u1; ++u) {
-        const size_t p = static_cast<size_t>(v) * width + u;
-        for (int k = 0; k < samples; ++k) grow(sx[p * samples + k], sy[p * samples + k]);
+        const size_t q = SampleIndex(u, v);
+        for (int k = 0; k < samples; ++k) grow(sx[q + k], sy[q + k]);
       }
   }
   std::copy(b, b + 4, tb);
 }
 
+// Sub-sample rays from the tile's (exact) centre rays: bilinear in the 2x2
+// centres around the sample (extrapolated by < 0.5 px at the tile's border, so
+// a tile needs only its own centres). The ray map is smooth on a pixel's scale:
+// the error is about |d2ray/dpixel2| / 8 px^2: measured <= 1.5e-3 px for the
+// strongest lens of tests/sim (test InterpolatedSubSampleRaysMatchTheModel),
+// far below the anti-aliasing's 1/4 px sample spacing; it saves the model's
+// (iterative) Unproject for 4-16 rays per pixel. Pixels next to a ray the model cannot unproject, and tiles one
+// pixel wide or high, use the exact rays.
 void RayTable::ComputeSamples(const CameraModel& camera, int tile) const {
   const int tx = tile % tiles_x, ty = tile / tiles_x;
   float* csx = const_cast<float*>(sx.data());
   float* csy = const_cast<float*>(sy.data());
   const int u0 = tx * kTile, v0 = ty * kTile;
   const int u1 = std::min(width, u0 + kTile), v1 = std::min(height, v0 + kTile);
-  for (int v = v0; v < v1; ++v)
+  bool interpolate = u1 - u0 >= 2 && v1 - v0 >= 2;
+  for (int v = v0; v < v1 && interpolate; ++v)
     for (int u = u0; u < u1; ++u) {
       const size_t p = static_cast<size_t>(v) * width + u;
-      for (int k = 0; k < samples; ++k)
-        PixelRay(camera, u + sub_offsets[2 * k], v + sub_offsets[2 * k + 1], &csx[p * samples + k],
-                 &csy[p * samples + k]);
+      if (!(std::fabs(cx[p]) < 1e5f && std::fabs(cy[p]) < 1e5f)) interpolate = false;
     }
+  if (!interpolate) {
+    for (int v = v0; v < v1; ++v)
+      for (int u = u0; u < u1; ++u) {
+        const size_t q = SampleIndex(u, v);
+        for (int k = 0; k < samples; ++k)
+          PixelRay(camera, u + sub_offsets[2 * k], v + sub_offsets[2 * k + 1], &csx[q + k], &csy[q + k]);
+      }
+    return;
+  }
+  // Per sample k and pixel position class (first, inner, last column or row):
+  // the 2x2 cell's offset from the pixel and the weight of its far side.
+  struct Axis {
+    int off[3];
+    double f[3];
+  };
+  std::vector<Axis> ax(samples), ay(samples);
+  for (int k = 0; k < samples; ++k) {
+    for (int a = 0; a < 2; ++a) {
+      const double d = sub_offsets[2 * k + a];
+      Axis& A = a == 0 ? ax[k] : ay[k];
+      const int inner = d < 0 ? -1 : 0;
+      A.off[1] = inner, A.f[1] = d - inner;
+      A.off[0] = 0, A.f[0] = d;       // first column/row: the cell to the right/below
+      A.off[2] = -1, A.f[2] = d + 1;  // last: the cell to the left/above
+    }
+  }
+  for (int v = v0; v < v1; ++v) {
+    const int cy_class = v == v0 ? 0 : (v == v1 - 1 ? 2 : 1);
+    for (int u = u0; u < u1; ++u) {
+      const int cx_class = u == u0 ? 0 : (u == u1 - 1 ? 2 : 1);
+      const size_t p = static_cast<size_t>(v) * width + u;
+      const size_t q = SampleIndex(u, v);
+      for (int k = 0; k < samples; ++k) {
+        // At the tile's border the cell stays inside the tile (f extrapolates
+        // by at most half a pixel).
+        const int ox = ax[k].off[cx_class], oy = ay[k].off[cy_class];
+        const double fx = ax[k].f[cx_class], fy = ay[k].f[cy_class];
+        const size_t c = p + static_cast<std::ptrdiff_t>(oy) * width + ox;
+        const double w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
+        csx[q + k] = static_cast<float>(w00 * cx[c] + w10 * cx[c + 1] + w01 * cx[c + width] + w11 * cx[c + width + 1]);
+        csy[q + k] = static_cast<float>(w00 * cy[c] + w10 * cy[c + 1] + w01 * cy[c + width] + w11 * cy[c + width + 1]);
+      }
+    }
+  }
 }
 
 RayTable RayTable::Build(const CameraModel& camera, int samples) {
   RayTable t = Layout(camera, samples);
   const int n_tiles = t.tiles_x * t.tiles_y;
-  for (int tile = 0; tile < n_tiles; ++tile) t.ComputeSamples(camera, tile);
+  // Sub-samples are interpolated from the centres; ComputeCentres(exact) does both.
   for (int tile = 0; tile < n_tiles; ++tile) t.ComputeCentres(camera, tile, /*exact_bounds=*/true);
   return t;
 }
@@ -1154,6 +1299,10 @@ void RayTable::PrepareSamples(int tile) const {
   if (!lazy_ || lazy_->samples_ready[tile].load(std::memory_order_acquire)) return;
   std::lock_guard<std::mutex> lock(lazy_->mutex);
   if (lazy_->samples_ready[tile].load(std::memory_order_relaxed)) return;
+  if (!lazy_->centres_ready[tile].load(std::memory_order_relaxed)) {  // samples interpolate the centres
+    ComputeCentres(*lazy_->camera, tile, /*exact_bounds=*/false);
+    lazy_->centres_ready[tile].store(1, std::memory_order_release);
+  }
   ComputeSamples(*lazy_->camera, tile);
   lazy_->samples_ready[tile].store(1, std::memory_order_release);
 }
@@ -1180,12 +1329,12 @@ void RenderInto(const Scene& scene, const RayTable& table, const Transform& T_wo
   const bool whole = win == all;
   const ImageRect R = whole ? all : win.Grow(1).Intersect(all);
   Scratch& scratch = ThreadScratch();
-  std::vector<float>& rgb = scratch.rgb;  // reused: no page faults per frame
+  RayVector& rgb = scratch.rgb;  // reused: no page faults per frame
   const int steps = (T_world_cam_end && opt.blur_steps > 1) ? opt.blur_steps : 1;
   if (steps == 1) {
     RenderLinear(scene, table, T_world_cam, opt, rgb, R);
   } else {
-    std::vector<float>& one = scratch.blur_one;
+    RayVector& one = scratch.blur_one;
     const Eigen::Quaterniond q0(T_world_cam.linear()), q1(T_world_cam_end->linear());
     if (rgb.size() < static_cast<size_t>(W) * H * 3) rgb.resize(static_cast<size_t>(W) * H * 3);
     for (int s = 0; s < steps; ++s) {

@@ -4,7 +4,9 @@
 // (real, distorted) pixel, so every model's distortion is reproduced exactly:
 // for radial2 that is the closed-form eq. 5 ideal pixel. Rays are computed once
 // per camera into a RayTable (pixel centres plus N anti-aliasing sub-samples
-// per pixel, and the bounds of 16x16-pixel tiles in normalised coordinates).
+// per pixel, and the bounds of 16x16-pixel tiles in normalised coordinates);
+// the sub-sample rays are bilinear in the tile's exact centre rays (error
+// <= 1.5e-3 px even for the tests' strong lenses, see RayTable::ComputeSamples).
 // A frame is then: per tile, the primitives whose projected footprint (convex
 // hull of a conservative solid, clipped at the near plane) can meet its rays;
 // a visibility pass (nearest hit per pixel centre); Lambertian shading; pixels
@@ -17,11 +19,16 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <new>
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "scene.h"
 #include "vgrasp/camera/camera_model.h"
@@ -30,9 +37,13 @@
 namespace vgrasp::sim {
 
 // std::allocator that leaves elements uninitialised (no memset, and pages a
-// lazy ray table never needs are never touched).
+// lazy ray table never needs are never touched). Blocks of 2 MB and more are
+// 2 MB aligned and marked for transparent huge pages where the kernel offers
+// them (madvise mode): a ray table's first touch then costs a few faults, not
+// one per 4 KB page (page faults are expensive on virtual machines).
 template <typename T>
 struct NoInitAllocator : std::allocator<T> {
+  static constexpr size_t kHuge = size_t(1) << 21;
   template <typename U>
   struct rebind {
     using other = NoInitAllocator<U>;
@@ -40,6 +51,20 @@ struct NoInitAllocator : std::allocator<T> {
   NoInitAllocator() = default;
   template <typename U>
   NoInitAllocator(const NoInitAllocator<U>&) {}
+  T* allocate(size_t n) {
+    const size_t bytes = n * sizeof(T);
+    if (bytes < kHuge) return std::allocator<T>::allocate(n);
+    void* p = std::aligned_alloc(kHuge, (bytes + kHuge - 1) / kHuge * kHuge);
+    if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p, (bytes + kHuge - 1) / kHuge * kHuge, MADV_HUGEPAGE);  // a hint; failure is harmless
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, size_t n) {
+    if (n * sizeof(T) < kHuge) std::allocator<T>::deallocate(p, n);
+    else std::free(p);
+  }
   template <typename U>
   void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value) {
     ::new (static_cast<void*>(p)) U;
@@ -74,8 +99,14 @@ class RayTable {
   int tiles_x = 0, tiles_y = 0;
   // Pixel-centre rays (x/z, y/z), structure of arrays, row-major.
   RayVector cx, cy;
-  // Sub-sample rays: pixel p, sample k at index p * samples + k.
+  // Sub-sample rays, tile-major (a tile's samples are one contiguous block, so
+  // a lazy table touches one page per edge tile, not one per tile row): pixel
+  // (u, v), sample k at index SampleIndex(u, v) + k.
   RayVector sx, sy;
+  size_t SampleIndex(int u, int v) const {
+    const size_t tile = static_cast<size_t>(v / kTile) * tiles_x + u / kTile;
+    return ((tile * kTile + v % kTile) * kTile + u % kTile) * samples;
+  }
   std::vector<float> sub_offsets;  // 2 * samples pixel offsets (du, dv)
   // Per tile: normalised-coordinate bounds [xmin, xmax, ymin, ymax].
   std::vector<float> tile_bounds;

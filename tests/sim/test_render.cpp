@@ -343,6 +343,47 @@ TEST(Renderer, MotionBlurSmearsEdges) {
   EXPECT_GE(mid_tones(blurred), 14);
 }
 
+// The anti-aliasing sub-sample rays are bilinear in the tile's exact centre
+// rays (extrapolated at tile borders), not the model's own Unproject: they must
+// stay within 3e-3 px of the exact ray for every model, including the strong
+// lenses here (radial2 strong, opencv barrel k1 = -0.28). The bound: bilinear
+// error ~ |d2ray/dpixel2| / 8 px^2; measured worst 1.5e-3 px (radial2 strong,
+// 16 samples reaching 0.47 px from the centre), 0.9e-3 px (opencv barrel),
+// 4e-5 px (pinhole: float rounding). A wrong offset or weight (a sample from the
+// neighbouring position of a 16-sample grid) is >= 1/16 px off.
+TEST(Renderer, InterpolatedSubSampleRaysMatchTheModel) {
+  const auto cameras = Cameras();
+  for (const auto& nc : cameras) {
+    SCOPED_TRACE(nc.label);
+    const CameraModel& cam = *nc.camera;
+    for (int samples : {4, 16}) {
+      const RayTable table = RayTable::Build(cam, samples);
+      const double f = cam.intrinsics()[0];  // normalised units -> pixels
+      double worst = 0;
+      for (int v = 0; v < table.height; v += 7)
+        for (int u = 0; u < table.width; u += 5) {
+          const size_t q = table.SampleIndex(u, v);
+          for (int k = 0; k < samples; ++k) {
+            const Eigen::Vector3d r = cam.Unproject(
+                {u + table.sub_offsets[2 * k], v + table.sub_offsets[2 * k + 1]});
+            const double e = std::hypot(table.sx[q + k] - r.x() / r.z(), table.sy[q + k] - r.y() / r.z()) * f;
+            worst = std::max(worst, e);
+          }
+        }
+      EXPECT_LT(worst, 3e-3) << samples << " samples";
+      // The lazy table computes the same rays tile by tile.
+      const auto lazy = RayTable::BuildLazy(cam, samples);
+      const int tile = table.tiles_x + 1;
+      lazy->PrepareSamples(tile);
+      const size_t q0 = table.SampleIndex(RayTable::kTile, RayTable::kTile);
+      for (size_t i = q0; i < q0 + RayTable::kTile * RayTable::kTile * samples; ++i) {
+        ASSERT_EQ(lazy->sx[i], table.sx[i]);
+        ASSERT_EQ(lazy->sy[i], table.sy[i]);
+      }
+    }
+  }
+}
+
 TEST(Renderer, RejectsBadSampleCount) {
   TestPinhole cam(8, 8, 10, 4, 4);
   try {
