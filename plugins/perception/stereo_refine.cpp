@@ -168,6 +168,30 @@ bool Associate(const Quad& q, const CameraModel& cam, const Transform& T_cam_rec
   return true;
 }
 
+// Both refinements: solve for the pose (axis-angle w, translation t, mm) to tight
+// tolerances, single-threaded (one small problem per frame).
+RefineResult SolvePose(ceres::Problem* problem, const double* w, const double* t, int max_iterations) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = max_iterations;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-12;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, problem, &summary);
+  RefineResult out;
+  out.iterations = static_cast<int>(summary.iterations.size());
+  if (!summary.IsSolutionUsable()) {
+    out.message = summary.message;
+    return out;
+  }
+  out.T_left_rect = MakeTransform(RotationFromAxisAngle({w[0], w[1], w[2]}), {t[0], t[1], t[2]});
+  out.ok = true;
+  return out;
+}
+
 }  // namespace
 
 RefineResult RefineStereoEdges(const RectangleObservation& obs, const Transform& T_init, int max_iterations) {
@@ -201,30 +225,12 @@ RefineResult RefineStereoEdges(const RectangleObservation& obs, const Transform&
             Xa, Xb, obs.right->intrinsics(), &obs.T_right_left, std::sqrt(sr.n), sr.c, sr.g1, sr.g2)),
         nullptr, wv, t);
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = max_iterations;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
-  so.function_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-12;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  out.iterations = static_cast<int>(summary.iterations.size());
-  if (!summary.IsSolutionUsable()) {
-    out.message = summary.message;
-    return out;
-  }
-  out.T_left_rect = MakeTransform(RotationFromAxisAngle({wv[0], wv[1], wv[2]}), {t[0], t[1], t[2]});
-  out.ok = true;
-  return out;
+  return SolvePose(&problem, wv, t, max_iterations);
 }
 
 RefineResult RefineStereo(const RectangleObservation& obs, const Transform& T_init,
                           const std::array<Eigen::Vector2d, 4>& left,
                           const std::array<Eigen::Vector2d, 4>* right, int max_iterations) {
-  RefineResult out;
   const Eigen::Vector3d w0 = AxisAngleFromRotation(T_init.linear());
   double w[3] = {w0.x(), w0.y(), w0.z()};
   double t[3] = {T_init.translation().x(), T_init.translation().y(), T_init.translation().z()};
@@ -236,25 +242,7 @@ RefineResult RefineStereo(const RectangleObservation& obs, const Transform& T_in
     if (right && obs.right)
       problem.AddResidualBlock(new CornerCost(model[i], (*right)[i], obs.right, &obs.T_right_left), nullptr, w, t);
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = max_iterations;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.num_threads = 1;
-  so.function_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-12;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  out.iterations = static_cast<int>(summary.iterations.size());
-  if (!summary.IsSolutionUsable()) {
-    out.message = summary.message;
-    return out;
-  }
-  out.T_left_rect = MakeTransform(RotationFromAxisAngle({w[0], w[1], w[2]}), {t[0], t[1], t[2]});
-  out.ok = true;
-  return out;
+  return SolvePose(&problem, w, t, max_iterations);
 }
 
 }  // namespace vgrasp::perception
