@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "../sim/facing_valve.h"
 #include "sim_backend.h"
 #include "vgrasp/io/resources.h"
 #include "vgrasp/plugin/registry.h"
@@ -34,17 +35,8 @@ Value Scenario(bool near, int samples) {
   sim.Set("render", render);
   doc.Set("sim", sim);
   if (near) {
-    const auto s = ParseSimScenario(doc);
-    const Eigen::Vector3d z = s.world.valve.T_world_valve.linear().col(2);
-    const Eigen::Vector3d p = s.world.valve.T_world_valve.translation() + 1400 * z;
+    doc = vgrasp::sim::WithRobotFacingValve(doc, 1400);
     Value robot = doc.At("robot");
-    Value base = robot.At("base");
-    Value pose = Value::Map();
-    pose.Set("x", p.x());
-    pose.Set("y", p.y());
-    pose.Set("yaw", std::atan2(-z.y(), -z.x()));
-    base.Set("initial_pose", pose);
-    robot.Set("base", base);
     robot.Set("neck_q0_deg", Value::List({Value(0.0), Value(-22.0)}));
     doc.Set("robot", robot);
   }

@@ -4,6 +4,7 @@
 // scenario's error messages.
 #include <gtest/gtest.h>
 
+#include "facing_valve.h"
 #include "sim_backend.h"
 #include "vgrasp/io/resources.h"
 #include "vgrasp/io/yaml.h"
@@ -31,20 +32,7 @@ Value DefaultScenario() { return LoadDocument("valve", "scenarios"); }
 // The same scenario with the robot placed `distance` mm in front of the valve,
 // facing it, and optionally without cameras (fast physics-only tests).
 Value NearValve(double distance, bool cameras) {
-  Value doc = DefaultScenario();
-  const SimScenario s = ParseSimScenario(doc);
-  const Transform& T_wv = s.world.valve.T_world_valve;
-  const Eigen::Vector3d z = T_wv.linear().col(2);
-  const Eigen::Vector3d p = T_wv.translation() + distance * z;
-  Value robot = doc.At("robot");
-  Value base = robot.At("base");
-  Value pose = Value::Map();
-  pose.Set("x", p.x());
-  pose.Set("y", p.y());
-  pose.Set("yaw", std::atan2(-z.y(), -z.x()));
-  base.Set("initial_pose", pose);
-  robot.Set("base", base);
-  doc.Set("robot", robot);
+  Value doc = WithRobotFacingValve(DefaultScenario(), distance);
   if (!cameras) {
     Value sim = doc.At("sim");
     sim.Set("cameras", Value::List());

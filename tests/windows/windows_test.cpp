@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "../engine/fake_robot.h"
+#include "../sim/facing_valve.h"
 #include "sim_backend.h"
 #include "stage_common.h"
 #include "vgrasp/engine/engine.h"
@@ -33,20 +34,9 @@ bool LoadPlugins() {
 // The default scenario with the robot `distance` mm in front of the valve,
 // facing it (the red and green marks are in the head cameras' view).
 Value NearValve(double distance) {
-  Value doc = LoadDocument("valve", "scenarios");
-  const sim::SimScenario s = sim::ParseSimScenario(doc);
-  const Transform& T_wv = s.world.valve.T_world_valve;
-  const Eigen::Vector3d z = T_wv.linear().col(2);
-  const Eigen::Vector3d p = T_wv.translation() + distance * z;
-  Value robot = doc.At("robot");
-  Value base = robot.At("base");
-  Value pose = Value::Map();
-  pose.Set("x", p.x());
-  pose.Set("y", p.y());
-  pose.Set("yaw", std::atan2(-z.y(), -z.x()));
-  base.Set("initial_pose", pose);
-  robot.Set("base", base);
+  Value doc = sim::WithRobotFacingValve(LoadDocument("valve", "scenarios"), distance);
   // Look slightly down at the valve (its hub is below the head).
+  Value robot = doc.At("robot");
   robot.Set("neck_q0_deg", Value::List({Value(0.0), Value(-12.0)}));
   doc.Set("robot", robot);
   return doc;
