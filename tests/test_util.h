@@ -1,15 +1,20 @@
 // Helpers shared by tests: run the CLI and capture its output, temp folders,
-// shared-data lookup (skip with a message when ../shared/data is absent).
+// shared-data lookup (skip with a message when ../shared/data is absent), the
+// build's plugins in the default registry.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cstdio>
+#include <initializer_list>
+#include <utility>
 #include <filesystem>
 #include <memory>
 #include <random>
 #include <string>
+
+#include "vgrasp/plugin/registry.h"
 
 namespace vgrasp::testing {
 
@@ -72,5 +77,25 @@ inline std::string SharedData(const std::string& relative) {
   const std::string var = ::vgrasp::testing::SharedData(relative);                          \
   if (var.empty()) GTEST_SKIP() << "shared data not present: " << VGRASP_SHARED_DATA_DIR << "/" \
                                 << relative << " (tests on public real data are skipped)"
+
+// Loads the build's plugins into Registry::Default() (once per process); true
+// when loading raised no problem and every (kind, name) in `required` is
+// registered — callers GTEST_SKIP otherwise.
+inline bool LoadBuildPlugins(std::initializer_list<std::pair<const char*, const char*>> required) {
+  static const bool loaded = [] {
+    try {
+      Registry::Default().AddSearchPath(VGRASP_PLUGIN_DIR);
+      Registry::Default().Load();
+      return true;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "plugins not loaded: %s\n", e.what());
+      return false;
+    }
+  }();
+  if (!loaded) return false;
+  for (const auto& [kind, name] : required)
+    if (!Registry::Default().Find(kind, name)) return false;
+  return true;
+}
 
 }  // namespace vgrasp::testing

@@ -9,6 +9,7 @@
 
 #include "renderer.h"
 #include "scene.h"
+#include "test_util.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/plugin/registry.h"
 
@@ -49,19 +50,7 @@ class TestPinhole final : public CameraModel {
   double f_, cx_, cy_;
 };
 
-bool LoadPlugins() {
-  static bool ok = [] {
-    try {
-      Registry::Default().AddSearchPath(VGRASP_PLUGIN_DIR);
-      Registry::Default().Load();
-      return Registry::Default().Find("camera_model", "radial2") != nullptr;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "plugins not loaded: %s\n", e.what());
-      return false;
-    }
-  }();
-  return ok;
-}
+bool LoadPlugins() { return ::vgrasp::testing::LoadBuildPlugins({{"camera_model", "radial2"}}); }
 
 struct NamedCamera {
   std::string label;

@@ -48,20 +48,7 @@ using testing::TempDir;
 constexpr int kRows = 6, kCols = 9;
 constexpr double kSquare = 30;
 
-bool LoadPlugins() {
-  static bool ok = [] {
-    try {
-      Registry::Default().AddSearchPath(VGRASP_PLUGIN_DIR);
-      Registry::Default().Load();
-      return Registry::Default().Find("robot_backend", "sim") != nullptr &&
-             Registry::Default().Find("camera_model", "radial2") != nullptr;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "plugins not loaded: %s\n", e.what());
-      return false;
-    }
-  }();
-  return ok;
-}
+bool LoadPlugins() { return ::vgrasp::testing::LoadBuildPlugins({{"robot_backend", "sim"}, {"camera_model", "radial2"}}); }
 
 // A board pose in the LEFT camera frame: centre at (x, y, z) mm, tilted by
 // `tilt_deg` about the image-plane axis at `axis_deg` from the camera x axis,

@@ -9,6 +9,7 @@
 #include "../sim/facing_valve.h"
 #include "sim_backend.h"
 #include "stage_common.h"
+#include "test_util.h"
 #include "vgrasp/engine/engine.h"
 #include "vgrasp/io/resources.h"
 #include "vgrasp/io/yaml.h"
@@ -17,19 +18,7 @@
 namespace vgrasp {
 namespace {
 
-bool LoadPlugins() {
-  static const bool ok = [] {
-    try {
-      Registry::Default().AddSearchPath(VGRASP_PLUGIN_DIR);
-      Registry::Default().Load();
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "plugin load problems: %s\n", e.what());
-    }
-    return Registry::Default().Find("camera_model", "radial2") != nullptr &&
-           Registry::Default().Find("feature_detector", "color_marks") != nullptr;
-  }();
-  return ok;
-}
+bool LoadPlugins() { return ::vgrasp::testing::LoadBuildPlugins({{"camera_model", "radial2"}, {"feature_detector", "color_marks"}}); }
 
 // The default scenario with the robot `distance` mm in front of the valve,
 // facing it (the red and green marks are in the head cameras' view).
