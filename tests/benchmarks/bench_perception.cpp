@@ -37,15 +37,7 @@ using namespace vgrasp::testing;
 
 const char* kEstimators[] = {"shape_constraint", "ippe", "stereo_triangulation", "shape_constraint_stereo"};
 
-Registry& Reg() {
-  static Registry* r = [] {
-    auto* x = new Registry();
-    x->LoadFile(std::string(VGRASP_PLUGIN_DIR) + "/perception.so");
-    x->LoadFile(std::string(VGRASP_PLUGIN_DIR) + "/camera_models.so");
-    return x;
-  }();
-  return *r;
-}
+Registry& Reg() { return PerceptionRegistry(); }
 
 using Rig = SimRig;
 using Pair = SimPair;

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <memory>
+#include <string>
 
 #include "perception/perception_fixtures.h"
 #include "renderer.h"
@@ -18,6 +19,18 @@
 #include "vgrasp/plugin/registry.h"
 
 namespace vgrasp::testing {
+
+// A private registry with the perception and camera_models plugins of this
+// build, loaded once per process (kept alive to exit: plugins stay mapped).
+inline Registry& PerceptionRegistry() {
+  static Registry* r = [] {
+    auto* x = new Registry();
+    x->LoadFile(std::string(VGRASP_PLUGIN_DIR) + "/perception.so");
+    x->LoadFile(std::string(VGRASP_PLUGIN_DIR) + "/camera_models.so");
+    return x;
+  }();
+  return *r;
+}
 
 // `reg` must have the camera_models plugin loaded.
 inline std::unique_ptr<CameraModel> Radial2(Registry& reg, double kx, double ky, double u0, double v0, double ku,

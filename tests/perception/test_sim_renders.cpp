@@ -21,15 +21,7 @@ namespace {
 
 using namespace vgrasp::testing;
 
-Registry& Reg() {
-  static Registry* r = [] {
-    auto* x = new Registry();
-    x->LoadFile(std::string(VGRASP_PLUGIN_DIR) + "/perception.so");
-    x->LoadFile(std::string(VGRASP_PLUGIN_DIR) + "/camera_models.so");
-    return x;
-  }();
-  return *r;
-}
+Registry& Reg() { return PerceptionRegistry(); }
 
 const SimRig& Rig() {
   static SimRig r(Reg());
