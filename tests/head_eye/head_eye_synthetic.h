@@ -68,4 +68,18 @@ inline SyntheticHeadEye MakeSyntheticHeadEye(const SyntheticHeadEyeOptions& o) {
   return s;
 }
 
+// Degenerate-but-solvable: six noise-free samples whose head rotations are all
+// about z, alternately tipped 0.01 towards x (motion axes a few degrees apart).
+inline std::vector<HeadEyeSample> NearlyParallelAxesSamples(const SyntheticHeadEye& base) {
+  std::vector<HeadEyeSample> s;
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Vector3d axis = (Eigen::Vector3d(0, 0, 1) + 0.01 * (i % 2) * Eigen::Vector3d(1, 0, 0)).normalized();
+    HeadEyeSample smp;
+    smp.T_base_head = MakeTransform(RotationFromAxisAngle(RadFromDeg(25.0 * i) * axis), Eigen::Vector3d(i * 10, 0, 0));
+    smp.T_cam_pattern = base.T_head_cam.inverse() * smp.T_base_head.inverse() * base.T_base_pattern;
+    s.push_back(smp);
+  }
+  return s;
+}
+
 }  // namespace vgrasp::testing

@@ -249,14 +249,7 @@ TEST(HeadEyeCli, SetupEyeToHandSolvesTheFixedCamera) {
 TEST(HeadEyeCli, NearlyParallelAxesGiveAResultAndALoudWarning) {
   TempDir dir;
   const auto base = testing::MakeSyntheticHeadEye({});
-  std::vector<HeadEyeSample> s;
-  for (int i = 0; i < 6; ++i) {
-    const Eigen::Vector3d axis = (Eigen::Vector3d(0, 0, 1) + 0.01 * (i % 2) * Eigen::Vector3d(1, 0, 0)).normalized();
-    HeadEyeSample smp;
-    smp.T_base_head = MakeTransform(RotationFromAxisAngle(RadFromDeg(25.0 * i) * axis), Eigen::Vector3d(i * 10, 0, 0));
-    smp.T_cam_pattern = base.T_head_cam.inverse() * smp.T_base_head.inverse() * base.T_base_pattern;
-    s.push_back(smp);
-  }
+  const std::vector<HeadEyeSample> s = testing::NearlyParallelAxesSamples(base);
   Write(dir / "d.yaml", DatasetText(s));
   const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml") + " --json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -380,14 +380,7 @@ TEST(HeadEyeDiagnostics, ReportsAxesAnglesAndConditioning) {
 // Degenerate-but-solvable: axes only a few degrees apart give a result plus a warning.
 TEST(HeadEyeDiagnostics, WarnsOnNearlyParallelAxes) {
   const auto base = MakeSyntheticHeadEye({});
-  std::vector<HeadEyeSample> s;
-  for (int i = 0; i < 6; ++i) {
-    const Eigen::Vector3d axis = (Eigen::Vector3d(0, 0, 1) + 0.01 * (i % 2) * Eigen::Vector3d(1, 0, 0)).normalized();
-    HeadEyeSample smp;
-    smp.T_base_head = MakeTransform(RotationFromAxisAngle(RadFromDeg(25.0 * i) * axis), Eigen::Vector3d(i * 10, 0, 0));
-    smp.T_cam_pattern = base.T_head_cam.inverse() * smp.T_base_head.inverse() * base.T_base_pattern;
-    s.push_back(smp);
-  }
+  const std::vector<HeadEyeSample> s = NearlyParallelAxesSamples(base);
   const HeadEyeDiagnostics d = DiagnoseHeadEyeData(s, {});
   EXPECT_LT(d.max_axis_angle_deg, 10);
   EXPECT_GT(d.max_axis_angle_deg, 1);  // above the error threshold
