@@ -1,7 +1,9 @@
 // vgrasp simulate head-eye --motions N --out DIR [--seed S] [--scenario S] [--force] [--json]
 // A head-eye calibration data set measured from simulated images (issue 4,
-// item 5). The simulator (robot_backend `sim`) moves the neck over N+1 poses in
-// front of the scenario's chessboard (world.boards[0]); at each pose, with the
+// item 5). The simulator (robot_backend `sim`) moves the head over N+1 poses in
+// front of the scenario's chessboard (world.boards[0]) — with the neck, or, when
+// the scenario has a robot.head_carrier (scenario `headeye_carrier`), with the
+// manipulator that holds the neck, as in the chapter's experiment; at each pose, with the
 // head still, the head_left and head_right images are taken, the chessboard
 // corners found (cv::findChessboardCorners + cv::cornerSubPix), and the pattern
 // pose in the LEFT camera (= rig frame) measured from BOTH images with the
@@ -9,7 +11,7 @@
 // the board to the 3-D corners (Umeyama), then Gauss–Newton on the pose
 // minimising the reprojection error in both images (the maximum-likelihood
 // board pose under isotropic pixel noise). T_base_head comes from the BELIEVED
-// neck kinematics at the observed joint angles. Writes DIR/dataset.yaml (our
+// kinematics (carrier and neck) at the observed joint angles. Writes DIR/dataset.yaml (our
 // format, mm) and DIR/truth.yaml (the simulator's TRUE T_head_cam and
 // T_base_pattern). Units: mm, rad. docs/cli.md, "simulate head-eye".
 #include <algorithm>
@@ -98,6 +100,80 @@ std::vector<Eigen::Vector2d> NeckPoses(int count, const Eigen::Vector2d& q0, uin
     const double phi = phase + k * kGoldenAngle;
     const Eigen::Vector2d jitter(RadFromDeg(0.3) * (2 * Uniform01(rng) - 1), RadFromDeg(0.3) * (2 * Uniform01(rng) - 1));
     poses.push_back(q0 + Eigen::Vector2d(yaw_amp * r * std::cos(phi), pitch_amp * r * std::sin(phi)) + jitter);
+  }
+  return poses;
+}
+
+// Carrier poses (a scenario with robot.head_carrier): `count` carrier joint
+// vectors. Each aims the left camera at the board's centre — located from the
+// measurement at the start pose through the BELIEVED T_head_cam — from a
+// position up to ±100 mm from the start in each base axis, rolled about the line
+// of sight by up to ±30° and aimed up to ±4° off the centre, so the motion
+// rotation axes point in every direction (the neck gives yaw/pitch only). A
+// candidate is kept when the carrier's IK (believed chain) reaches it and the
+// predicted board lies inside both images with a 40 px margin, facing the
+// camera within 50°, and the motion from the previous pose rotates at least 8°
+// (small rotations carry little axis information). Deterministic for a seed.
+std::vector<Eigen::VectorXd> CarrierPoses(const RobotModel& model, const StereoRig& rig, const BoardGeometry& b,
+                                          const Eigen::Vector2d& neck_q, const Eigen::VectorXd& q_start,
+                                          const Transform& T_cam_pattern_start, int count, uint64_t seed) {
+  const Transform T_base_cam0 = model.T_base_head(neck_q, q_start) * model.T_head_cam;
+  const Transform T_base_pattern = T_base_cam0 * T_cam_pattern_start;  // believed
+  const Eigen::Vector3d centre =
+      T_base_pattern * Eigen::Vector3d((b.cols - 1) * b.square_mm / 2, (b.rows - 1) * b.square_mm / 2, 0);
+  const Transform T_neck = model.neck.Forward(neck_q);
+  std::mt19937_64 rng(seed ^ 0x63617272696572ULL);  // "carrier"
+  auto uniform = [&](double half_width) { return half_width * (2 * Uniform01(rng) - 1); };
+  auto board_visible = [&](const Transform& T_cam_pattern) {
+    const Eigen::Vector3d normal = T_cam_pattern.linear().col(2);
+    const Eigen::Vector3d sight = (T_cam_pattern * Eigen::Vector3d::Zero()).normalized();
+    if (std::abs(normal.dot(sight)) < std::cos(RadFromDeg(50))) return false;
+    const double margin = 40;
+    for (const auto& p : b.points) {
+      const Eigen::Vector3d p_l = T_cam_pattern * p;
+      const auto ul = rig.left().Project(p_l), ur = rig.right().Project(rig.T_right_left() * p_l);
+      if (!ul || !ur) return false;
+      for (const auto& [u, cam] : {std::pair{*ul, &rig.left()}, std::pair{*ur, &rig.right()}})
+        if (u.x() < margin || u.y() < margin || u.x() > cam->width() - margin || u.y() > cam->height() - margin)
+          return false;
+    }
+    return true;
+  };
+  std::vector<Eigen::VectorXd> poses;
+  Eigen::VectorXd q_prev = q_start;
+  Transform T_base_head_prev = model.T_base_head(neck_q, q_start);
+  IkOptions ik;
+  ik.seed = seed;
+  for (int k = 0; k < count; ++k) {
+    bool found = false;
+    for (int attempt = 0; attempt < 500 && !found; ++attempt) {
+      const Eigen::Vector3d p_cam = T_base_cam0.translation() + Eigen::Vector3d(uniform(100), uniform(100), uniform(100));
+      const Eigen::Vector3d z = (centre - p_cam).normalized();
+      // x: the start camera's x made orthogonal to the line of sight, then rolled.
+      Eigen::Vector3d x = T_base_cam0.linear().col(0);
+      x = (x - x.dot(z) * z).normalized();
+      const Eigen::Matrix3d R_aim = RotationFromAxisAngle(z * RadFromDeg(uniform(30)));
+      Eigen::Matrix3d R;
+      R.col(0) = R_aim * x;
+      R.col(2) = z;
+      R.col(1) = z.cross(R.col(0));
+      const Eigen::Matrix3d R_off = RotationFromAxisAngle(R * Eigen::Vector3d(RadFromDeg(uniform(4)), RadFromDeg(uniform(4)), 0));
+      const Transform T_base_cam = MakeTransform(R_off * R, p_cam);
+      const Transform T_base_root = T_base_cam * model.T_head_cam.inverse() * T_neck.inverse();
+      const IkResult sol = model.head_carrier.SolveIk(T_base_root, q_prev, ik);
+      if (!sol.reachable) continue;
+      const Transform T_base_head = model.T_base_head(neck_q, sol.q);
+      const Transform T_cam_pattern = (T_base_head * model.T_head_cam).inverse() * T_base_pattern;
+      if (!board_visible(T_cam_pattern)) continue;
+      if (RotationDistance(T_base_head_prev.linear(), T_base_head.linear()) < RadFromDeg(8)) continue;
+      poses.push_back(sol.q);
+      q_prev = sol.q;
+      T_base_head_prev = T_base_head;
+      found = true;
+    }
+    if (!found)
+      throw Error(ExitCode::kTaskFailed, "head carrier: no reachable pose keeps the board in both images (pose " +
+                                             std::to_string(k + 1) + " of " + std::to_string(count) + ")");
   }
   return poses;
 }
@@ -268,6 +344,32 @@ Observation DriveNeck(RobotBackend& backend, const Eigen::Vector2d& target, doub
                                          std::to_string(DegFromRad(target.y())) + "°) within 30 s");
 }
 
+// Drives the head carrier's joints to `target` (as DriveNeck, each joint
+// within 90 % of its speed limit).
+Observation DriveCarrier(RobotBackend& backend, const DhChain& carrier, const Eigen::VectorXd& target, double dt_s,
+                         double tol_rad, int arm_dof) {
+  const int max_cycles = static_cast<int>(60.0 / dt_s);
+  for (int i = 0; i < max_cycles; ++i) {
+    const Observation o = backend.Observe();
+    if (o.carrier_q.size() != target.size())
+      throw Error(ExitCode::kConfig, "the backend reports " + std::to_string(o.carrier_q.size()) +
+                                         " head carrier joints; the scenario declares " + std::to_string(target.size()));
+    const Eigen::VectorXd err = target - o.carrier_q;
+    const bool there = err.cwiseAbs().maxCoeff() <= tol_rad;
+    if (there && o.carrier_q_dot.isZero()) return o;
+    Command c = Command::Zero(arm_dof);
+    c.carrier_q_dot = Eigen::VectorXd::Zero(target.size());
+    if (!there)
+      for (int j = 0; j < target.size(); ++j) {
+        const double v_max = 0.9 * carrier.links()[j].q_dot_max;
+        c.carrier_q_dot[j] = std::clamp(err[j] / dt_s, -v_max, v_max);
+      }
+    backend.Apply(c);
+    backend.Advance(dt_s);
+  }
+  throw Error(ExitCode::kTaskFailed, "the head carrier did not reach its target pose within 60 s");
+}
+
 // Holds the head still until both head cameras deliver a fresh frame.
 Observation WaitForFrames(RobotBackend& backend, double dt_s, int arm_dof) {
   const int max_cycles = static_cast<int>(10.0 / dt_s);
@@ -343,7 +445,12 @@ int RunSimulateHeadEye(const SimulateHeadEyeOptions& opts, const Context& ctx) {
   const int arm_dof = model.arms[0].dof();
 
   const Observation start = backend->Observe();
-  const std::vector<Eigen::Vector2d> targets = NeckPoses(opts.motions + 1, start.neck_q, seed);
+  const bool carried = model.head_carrier.dof() > 0;
+  if (carried && start.carrier_q.size() != model.head_carrier.dof())
+    throw Error(ExitCode::kConfig, "the scenario declares a " + std::to_string(model.head_carrier.dof()) +
+                                       "-joint robot.head_carrier but backend '" + backend_name + "' reports " +
+                                       std::to_string(start.carrier_q.size()) + " carrier joints");
+  const int poses = opts.motions + 1;
 
   HeadEyeDataset ds;
   ds.setup = HeadEyeSetup::kEyeInHand;
@@ -352,14 +459,20 @@ int RunSimulateHeadEye(const SimulateHeadEyeOptions& opts, const Context& ctx) {
   std::vector<Transform> T_cam_pattern_true;
   std::vector<double> reprojection_px;
   Transform T_head_cam_true = Transform::Identity(), T_base_pattern_true = Transform::Identity();
-  Progress progress("simulate head-eye", static_cast<int>(targets.size()));
-  for (size_t k = 0; k < targets.size(); ++k) {
-    DriveNeck(*backend, targets[k], dt_s, v_max, tol_rad, arm_dof);
+  Progress progress("simulate head-eye", poses);
+  // One sample with the head still at its current pose.
+  auto capture = [&](int k) {
     const Observation o = WaitForFrames(*backend, dt_s, arm_dof);
     const cv::Mat gl = GrayOf(o.cameras.at("head_left").image), gr = GrayOf(o.cameras.at("head_right").image);
     const std::vector<Eigen::Vector2d> cl = FindBoardCorners(gl, board), cr = FindBoardCorners(gr, board);
-    const std::string where = "pose " + std::to_string(k) + " (yaw " + Fixed(DegFromRad(o.neck_q.x()), 2) +
-                              "°, pitch " + Fixed(DegFromRad(o.neck_q.y()), 2) + "°)";
+    std::string where = "pose " + std::to_string(k) + " (";
+    if (carried) {
+      where += "carrier q [";
+      for (int j = 0; j < o.carrier_q.size(); ++j) where += (j ? " " : "") + Fixed(DegFromRad(o.carrier_q[j]), 2);
+      where += "]°)";
+    } else {
+      where += "yaw " + Fixed(DegFromRad(o.neck_q.x()), 2) + "°, pitch " + Fixed(DegFromRad(o.neck_q.y()), 2) + "°)";
+    }
     if (cl.empty() || cr.empty())
       throw Error(ExitCode::kNotFound, "chessboard " + std::to_string(board.cols) + "x" + std::to_string(board.rows) +
                                            " not found in the " + (cl.empty() ? "head_left" : "head_right") +
@@ -367,7 +480,7 @@ int RunSimulateHeadEye(const SimulateHeadEyeOptions& opts, const Context& ctx) {
     const BoardPose pose = MeasureBoardPose(rig, board, cl, cr);
     if (!pose.ok) throw Error(ExitCode::kNotFound, "board pose not measured at " + where + ": " + pose.message);
     HeadEyeSample s;
-    s.T_base_head = model.neck.Forward(o.neck_q);  // BELIEVED kinematics, observed angles
+    s.T_base_head = model.T_base_head(o.neck_q, o.carrier_q);  // BELIEVED kinematics, observed angles
     s.T_cam_pattern = pose.T_cam_pattern;
     ds.samples.push_back(s);
     reprojection_px.push_back(pose.rms_px);
@@ -381,6 +494,23 @@ int RunSimulateHeadEye(const SimulateHeadEyeOptions& opts, const Context& ctx) {
       }
     }
     progress.Step(where + ": reprojection " + Fixed(pose.rms_px, 3) + " px");
+    return o;
+  };
+  if (carried) {
+    // Pose 0 at the start; the others planned from its board measurement.
+    const Observation o0 = capture(0);
+    const std::vector<Eigen::VectorXd> targets = CarrierPoses(
+        model, rig, board, o0.neck_q, o0.carrier_q, ds.samples[0].T_cam_pattern, poses - 1, seed);
+    for (int k = 1; k < poses; ++k) {
+      DriveCarrier(*backend, model.head_carrier, targets[k - 1], dt_s, tol_rad, arm_dof);
+      capture(k);
+    }
+  } else {
+    const std::vector<Eigen::Vector2d> targets = NeckPoses(poses, start.neck_q, seed);
+    for (int k = 0; k < poses; ++k) {
+      DriveNeck(*backend, targets[k], dt_s, v_max, tol_rad, arm_dof);
+      capture(k);
+    }
   }
   const bool have_truth = T_cam_pattern_true.size() == ds.samples.size();
   if (!have_truth)
@@ -406,6 +536,7 @@ int RunSimulateHeadEye(const SimulateHeadEyeOptions& opts, const Context& ctx) {
   truth.Set("scenario", opts.scenario);
   truth.Set("seed", static_cast<int64_t>(seed));
   truth.Set("motions", opts.motions);
+  truth.Set("moved_by", carried ? "head_carrier" : "neck");
   truth.Set("T_head_cam", TransformToValue(T_head_cam_true));
   truth.Set("T_base_pattern", TransformToValue(T_base_pattern_true));
   truth.Set("believed_T_head_cam", TransformToValue(model.T_head_cam));
@@ -430,6 +561,7 @@ int RunSimulateHeadEye(const SimulateHeadEyeOptions& opts, const Context& ctx) {
     v.Set("scenario", opts.scenario);
     v.Set("seed", static_cast<int64_t>(seed));
     v.Set("motions", opts.motions);
+    v.Set("moved_by", carried ? "head_carrier" : "neck");
     v.Set("samples", static_cast<int64_t>(ds.samples.size()));
     v.Set("board", board.name);
     v.Set("reprojection_rms_px", std::sqrt(sum_px2 / n));
@@ -453,10 +585,12 @@ int RunSimulateHeadEye(const SimulateHeadEyeOptions& opts, const Context& ctx) {
 
 Action SetupSimulateHeadEye(CLI::App& app, Context& ctx) {
   auto opts = std::make_shared<SimulateHeadEyeOptions>();
-  app.add_option("--motions", opts->motions, "Number of neck motions N (N+1 poses, N >= 2)")->required();
+  app.add_option("--motions", opts->motions, "Number of head motions N (N+1 poses, N >= 2)")->required();
   app.add_option("--out", opts->out, "Output folder (dataset.yaml, truth.yaml)")->required();
   app.add_option("--seed", opts->seed, "Seed for the poses and image noise (default: the scenario's)");
-  app.add_option("--scenario", opts->scenario, "Scenario file or embedded name (needs world.boards)")
+  app.add_option("--scenario", opts->scenario,
+                 "Scenario file or embedded name (needs world.boards; with robot.head_carrier, e.g. "
+                 "headeye_carrier, the carrier moves the head instead of the neck)")
       ->capture_default_str();
   AddForceFlag(app, ctx);
   AddJsonFlag(app, ctx);

@@ -116,6 +116,8 @@ void SimBackend::Reset(uint64_t seed) {
   base_velocity_.setZero();
   neck_q_ = r.neck_q0;
   neck_q_dot_.setZero();
+  carrier_q_ = r.carrier_q0;
+  carrier_q_dot_ = Eigen::VectorXd::Zero(carrier_q_.size());
   for (int i = 0; i < 2; ++i) {
     arm_q_[i] = r.arm_q0[i];
     arm_q_dot_[i] = Eigen::VectorXd::Zero(arm_q_[i].size());
@@ -157,9 +159,16 @@ Transform SimBackend::T_world_hand(int arm) const {
   return T_world_base() * scenario_.robot.arms[arm].Forward(arm_q_[arm]);
 }
 
+Transform SimBackend::T_world_head() const {
+  const RobotSpec& r = scenario_.robot;
+  const Transform T_base_neck_root =
+      r.head_carrier.dof() > 0 ? r.head_carrier.Forward(carrier_q_) : Transform::Identity();
+  return T_world_base() * T_base_neck_root * r.neck.Forward(neck_q_);
+}
+
 Transform SimBackend::T_world_camera(const std::string& camera) const {
   const RobotSpec& r = scenario_.robot;
-  const Transform T_world_left = T_world_base() * r.neck.Forward(neck_q_) * r.T_head_cam;
+  const Transform T_world_left = T_world_head() * r.T_head_cam;
   if (camera == "head_left") return T_world_left;
   if (camera == "head_right") return T_world_left * r.T_right_left.inverse();
   if (camera == "wrist_left") return T_world_hand(0) * r.wrist[0].T_hand_cam;
@@ -242,6 +251,7 @@ void SimBackend::Step(double h) {
     neck_q_ = q;
     neck_q_dot_ = qd;
   }
+  if (r.head_carrier.dof() > 0) joints(r.head_carrier, carrier_q_, carrier_q_dot_, command_.carrier_q_dot);
   for (int i = 0; i < 2; ++i) joints(r.arms[i], arm_q_[i], arm_q_dot_[i], command_.arm_q_dot[i]);
   // Grippers and grasps.
   const ValveSpec& valve = scenario_.world.valve;
@@ -434,6 +444,9 @@ Observation SimBackend::Observe() {
   o.neck_q = neck_q_;
   if (jn > 0) o.neck_q += Eigen::Vector2d(jn * Gaussian(), jn * Gaussian());
   o.neck_q_dot = neck_q_dot_;
+  o.carrier_q = carrier_q_;
+  for (int k = 0; k < o.carrier_q.size() && jn > 0; ++k) o.carrier_q[k] += jn * Gaussian();
+  o.carrier_q_dot = carrier_q_dot_;
   for (int i = 0; i < 2; ++i) {
     ArmState& a = o.arms[i];
     a.q = arm_q_[i];
@@ -500,8 +513,10 @@ std::optional<GroundTruth> SimBackend::Truth() const {
   const ValveSpec& v = scenario_.world.valve;
   const Transform T_wb = T_world_base();
   t.T_world["base"] = T_wb;
-  t.T_world["neck"] = T_wb * r.neck.T_mount();
-  t.T_world["head"] = T_wb * r.neck.Forward(neck_q_);
+  const Transform T_base_neck_root =
+      r.head_carrier.dof() > 0 ? r.head_carrier.Forward(carrier_q_) : Transform::Identity();
+  t.T_world["neck"] = T_wb * T_base_neck_root * r.neck.T_mount();
+  t.T_world["head"] = T_world_head();
   for (const char* cam : {"head_left", "head_right", "wrist_left", "wrist_right"})
     t.T_world[cam] = T_world_camera(cam);
   for (int i = 0; i < 2; ++i) {

@@ -55,6 +55,7 @@ class SimBackend final : public RobotBackend {
 
   // True frames (world).
   Transform T_world_base() const;
+  Transform T_world_head() const;  // through the head carrier, when there is one
   Transform T_world_camera(const std::string& camera) const;
   Transform T_world_hand(int arm) const;
   Transform T_world_wheel() const;
@@ -90,6 +91,7 @@ class SimBackend final : public RobotBackend {
   // State.
   Eigen::Vector3d base_pose_, base_velocity_, odom_pose_;
   Eigen::Vector2d neck_q_, neck_q_dot_;
+  Eigen::VectorXd carrier_q_, carrier_q_dot_;  // head carrier (empty: none)
   std::array<Eigen::VectorXd, 2> arm_q_, arm_q_dot_;
   std::array<double, 2> gripper_opening_{};
   std::array<GripperCommand, 2> gripper_mode_{GripperCommand::kHold, GripperCommand::kHold};

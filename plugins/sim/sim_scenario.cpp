@@ -91,7 +91,7 @@ std::unique_ptr<CameraModel> WristCamera(const Value& w) {
 void ReadRobot(const Value& doc, Reader& r, RobotSpec& robot) {
   const Value& rv = doc.At("robot");
   r.CheckKeys(rv, {"base", "neck", "neck_q0_deg", "T_head_cam", "arms", "arm_q0_deg",
-                   "wrist_cameras", "gripper"});
+                   "wrist_cameras", "gripper", "head_carrier", "head_carrier_q0_deg"});
   if (const Value* b = rv.Find("base")) {
     r.CheckKeys(*b, {"initial_pose", "chest_height", "v_max", "w_max_deg", "w_max", "a_max",
                      "alpha_max_deg", "alpha_max", "odometry_drift"});
@@ -120,6 +120,22 @@ void ReadRobot(const Value& doc, Reader& r, RobotSpec& robot) {
       const auto v = q->AsDoubleList();
       if (v.size() != 2) q->Fail("neck_q0_deg: [yaw, pitch]");
       robot.neck_q0 = {RadFromDeg(v[0]), RadFromDeg(v[1])};
+    }
+  });
+  r.Try([&] {
+    if (const Value* c = rv.Find("head_carrier")) {
+      robot.head_carrier = DhChain::FromValue(*c);
+      if (robot.head_carrier.dof() == 0) c->Fail("head_carrier: at least one joint");
+    }
+    robot.carrier_q0 = Eigen::VectorXd::Zero(robot.head_carrier.dof());
+    if (const Value* q = rv.Find("head_carrier_q0_deg")) {
+      const auto v = q->AsDoubleList();
+      if (static_cast<int>(v.size()) != robot.head_carrier.dof())
+        q->Fail("head_carrier_q0_deg: one angle per head_carrier joint (" + std::to_string(robot.head_carrier.dof()) +
+                ")");
+      for (size_t k = 0; k < v.size(); ++k) robot.carrier_q0[k] = RadFromDeg(v[k]);
+      if (!robot.head_carrier.WithinLimits(robot.carrier_q0, 1e-9))
+        q->Fail("initial head carrier pose outside its joint limits");
     }
   });
   r.Try([&] { robot.T_head_cam = ReadTransform(rv.At("T_head_cam")); });

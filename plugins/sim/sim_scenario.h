@@ -42,8 +42,12 @@ struct WristCameraSpec {
 
 struct RobotSpec {
   BaseSpec base;
-  DhChain neck;                       // root base, tool head
+  DhChain neck;                       // root base (or the carrier's tool), tool head
   Eigen::Vector2d neck_q0 = Eigen::Vector2d::Zero();
+  // Optional manipulator holding the neck (root base, tool = neck root), for
+  // head-eye calibration as in the chapter's experiment. dof 0: none.
+  DhChain head_carrier;
+  Eigen::VectorXd carrier_q0;
   std::unique_ptr<CameraModel> head_left, head_right;
   Transform T_right_left = Transform::Identity();
   Transform T_head_cam = Transform::Identity();  // left camera in head (TRUE)

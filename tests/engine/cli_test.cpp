@@ -83,6 +83,27 @@ TEST(CliRun, UnknownStageParameterIsAConfigError) {
   EXPECT_NE(r.err.find("stop_distance"), std::string::npos) << r.err;
 }
 
+// A head carrier (the calibration fixture of scenario `headeye_carrier`) in a
+// task scenario: the stages would plan head motions with the neck alone, so
+// the engine refuses it instead of running with a wrong head pose.
+TEST(CliRun, HeadCarrierIsRefusedNamingTheKey) {
+  TempDir dir;
+  const std::string carrier_doc = *EmbeddedResource("scenarios/headeye_carrier.yaml");
+  const size_t from = carrier_doc.find("  head_carrier:\n");
+  const size_t to = carrier_doc.find('\n', carrier_doc.find("  head_carrier_q0_deg:"));
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  std::string text = *EmbeddedResource("scenarios/valve.yaml");
+  const size_t neck = text.find('\n', text.find("  neck_q0_deg:"));
+  ASSERT_NE(neck, std::string::npos);
+  text.insert(neck + 1, carrier_doc.substr(from, to + 1 - from));
+  std::ofstream(dir / "carried.yaml") << text;
+  const auto r = RunCli("run " + (dir / "carried.yaml"));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("robot.head_carrier: the task engine does not drive a head carrier"), std::string::npos)
+      << r.err;
+}
+
 TEST(CliReplay, NotARecording) {
   TempDir dir;
   const auto r = RunCli("replay " + dir.path().string());

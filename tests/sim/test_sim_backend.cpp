@@ -107,6 +107,45 @@ TEST(SimBackend, FramesFollowTheDhTablesAndTheTrueCalibration) {
   EXPECT_GT(d.translation_mm, 1.0);
 }
 
+// Scenario `headeye_carrier`: a 6-DOF arm holds the neck's root. The head and
+// its cameras follow carrier FK · neck FK; the carrier's joints take velocity
+// commands within their limits and are observed.
+TEST(SimBackend, HeadCarrierMovesTheHead) {
+  LoadPluginsOrSkip();
+  Value doc = LoadDocument("headeye_carrier", "scenarios");
+  Value sim_node = doc.At("sim");
+  sim_node.Set("cameras", Value::List());
+  doc.Set("sim", sim_node);
+  SimBackend sim(ParseSimScenario(doc), 0);
+  const RobotSpec& r = sim.scenario().robot;
+  ASSERT_EQ(r.head_carrier.dof(), 6);
+  const Transform T_wb = sim.T_world_base();
+  // At q0 the carrier's tool is the base frame: the head is where `headeye` has it.
+  Observation o = sim.Observe();
+  ASSERT_EQ(o.carrier_q.size(), 6);
+  EXPECT_LT((o.carrier_q - r.carrier_q0).norm(), 1e-12);
+  EXPECT_LT(ComparePoses(T_wb * r.neck.Forward(o.neck_q), sim.Truth()->T_world.at("head")).translation_mm, 1e-6);
+  // One second of joint 1 at 0.2 rad/s and joint 5 beyond its speed limit (90°/s).
+  Command c = Command::Zero(6);
+  c.carrier_q_dot = Eigen::VectorXd::Zero(6);
+  c.carrier_q_dot[0] = 0.2;
+  c.carrier_q_dot[4] = 10.0;
+  for (int k = 0; k < 100; ++k) {
+    sim.Apply(c);
+    sim.Advance(0.01);
+  }
+  o = sim.Observe();
+  EXPECT_NEAR(o.carrier_q[0] - r.carrier_q0[0], 0.2, 1e-9);
+  EXPECT_NEAR(o.carrier_q[4], std::min(r.carrier_q0[4] + RadFromDeg(90), r.head_carrier.links()[4].q_max), 1e-9);
+  EXPECT_NEAR(o.carrier_q[1], r.carrier_q0[1], 1e-12);
+  const GroundTruth t = *sim.Truth();
+  const Transform T_base_head = r.head_carrier.Forward(o.carrier_q) * r.neck.Forward(o.neck_q);
+  EXPECT_LT(ComparePoses(T_wb * T_base_head, t.T_world.at("head")).translation_mm, 1e-9);
+  EXPECT_LT(ComparePoses(T_wb * T_base_head * r.T_head_cam, t.T_world.at("head_left")).translation_mm, 1e-9);
+  // The head really moved: a 0.2 rad turn of the carrier's base joint ~1 m away.
+  EXPECT_GT((t.T_world.at("head").translation() - (T_wb * r.neck.Forward(o.neck_q)).translation()).norm(), 100);
+}
+
 TEST(SimBackend, ValveIsFourToSixMetresAwayAndNotInViewAtStart) {
   LoadPluginsOrSkip();
   SimBackend sim(ParseSimScenario(DefaultScenario()), 0);
@@ -454,6 +493,8 @@ TEST(SimScenario, EveryErrorMessage) {
       {"robot.neck.links", "[]", "'links' must be a non-empty list"},
       {"robot.neck.joints", "2", "unknown key 'joints'"},
       {"robot.nose", "1", "unknown key 'nose'"},
+      {"robot.head_carrier_q0_deg", "[0]", "one angle per head_carrier joint (0)"},
+      {"robot.head_carrier", "{links: []}", "'links' must be a non-empty list"},
   };
   for (const auto& c : cases) {
     const Value bad = WithPath(doc, c.path, ParseYaml(c.yaml, "case.yaml"));

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <iterator>
 
+#include <Eigen/SVD>
+
 #include "test_util.h"
 #include "vgrasp/io/yaml.h"
 #include "vgrasp/math/rigid_transform.h"
@@ -92,6 +94,56 @@ TEST(SimulateHeadEyeCli, CalibrationOnSimulatedImagesRecoversTheTruth) {
   const PoseDifference dp = ComparePoses(P_true, ReadTransform(cal.At("T_base_pattern")));
   EXPECT_LT(DegFromRad(dp.rotation_rad), kMaxRotationDeg);
   EXPECT_LT(dp.translation_mm, 2 * kMaxTranslationMm);
+}
+
+// Scenario `headeye_carrier`: the head carried by a 6-DOF arm, as in the
+// chapter's experiment, with the board at ~0.7 m. Error budget (N = 8, seed 7):
+// - Board poses at 0.7 m: measured 0.034° / 0.07 mm rms (the depth and tilt
+//   noise of the 1.1 m budget above scale with Z² and Z).
+// - Motions: rotations about any axis (roll about the line of sight up to
+//   ±30°, yaw/pitch from ±100 mm offsets, ≥ 8° per motion), so R_X is fixed in
+//   all three directions: seeds 1-10 gave 0.021° median, 0.035° max.
+// - t_X inherits δθ_X × Z ≈ 0.02° × 700 mm ≈ 0.25 mm: measured 0.28 mm median,
+//   0.52 mm max (seed 7: 0.29 mm). The neck-only set of seed 7 above: 1.29 mm.
+// Bounds ≈ 3x the worst of the ten: 0.1° and 1.5 mm.
+TEST(SimulateHeadEyeCli, HeadCarrierMotionsCalibrateFromAllDirections) {
+  TempDir dir;
+  const std::string out = dir / "carried";
+  CliResult r = RunCli(Simulate("--scenario headeye_carrier --motions 8 --seed 7 --out " + out + " --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Value summary = ParseJson(r.out);
+  EXPECT_EQ(summary.At("moved_by").AsString(), "head_carrier");
+  EXPECT_EQ(summary.At("samples").AsInt(), 9);
+  EXPECT_LT(summary.At("T_cam_pattern_error").At("rms_rotation_deg").AsDouble(), 0.2);
+  EXPECT_LT(summary.At("T_cam_pattern_error").At("rms_translation_mm").AsDouble(), 0.4);
+  // The motion rotation axes (head frame) span all three directions: the
+  // smallest singular value of the stacked unit axes is a sizeable share of
+  // the largest: 0.14-0.36 over seeds 1, 5, 7; the neck's yaw/pitch axes lie
+  // close to one plane (0.025 for the same seeds).
+  const Value ds = LoadYamlFile(out + "/dataset.yaml");
+  const Value& samples = ds.At("samples");
+  ASSERT_EQ(samples.size(), 9u);
+  Eigen::Matrix3Xd axes(3, 8);
+  for (int i = 0; i < 8; ++i) {
+    const Transform A = ReadTransform(samples[i].At("T_base_head")).inverse() *
+                        ReadTransform(samples[i + 1].At("T_base_head"));
+    const Eigen::Vector3d w = AxisAngleFromRotation(A.rotation());
+    EXPECT_GT(DegFromRad(w.norm()), 8.0) << "motion " << i;
+    axes.col(i) = w.normalized();
+  }
+  const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3Xd>(axes).singularValues();
+  EXPECT_GT(sv[2] / sv[0], 0.1) << sv.transpose();
+
+  r = RunCli("calibrate head-eye" + PluginArg() + " --data " + out + "/dataset.yaml --method refined --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Value cal = ParseJson(r.out);
+  const Value truth = LoadYamlFile(out + "/truth.yaml");
+  EXPECT_EQ(truth.At("moved_by").AsString(), "head_carrier");
+  const PoseDifference d = ComparePoses(ReadTransform(truth.At("T_head_cam")), ReadTransform(cal.At("T_head_cam")));
+  std::cout << "T_head_cam error (carrier): " << DegFromRad(d.rotation_rad) << " deg, " << d.translation_mm << " mm\n";
+  EXPECT_LT(DegFromRad(d.rotation_rad), 0.1);
+  EXPECT_LT(d.translation_mm, 1.5);
+  EXPECT_EQ(cal.At("outliers").size(), 0u);
 }
 
 TEST(SimulateHeadEyeCli, SameSeedSameDataset) {

@@ -95,6 +95,16 @@ Engine::Setup Engine::Setup::FromScenario(const Value& scenario, uint64_t seed) 
     if (s.arms.empty()) arms->Fail("arms: at least one arm");
   }
   s.model = RobotModel::FromScenario(scenario);
+  if (s.model.head_carrier.dof() > 0) {
+    // A calibration fixture (`vgrasp simulate head-eye`): the stages plan
+    // head motions with the neck alone.
+    const Value* c = scenario.Find("robot");
+    ErrorContext where = c && c->Find("head_carrier") ? c->At("head_carrier").where() : scenario.where();
+    throw Error(ExitCode::kConfig,
+                "robot.head_carrier: the task engine does not drive a head carrier (it is for head-eye calibration, "
+                "`vgrasp simulate head-eye`); remove it to run a task",
+                where);
+  }
   const Value& backend = scenario.At("backend");
   const std::string name = backend.At("name").AsString();
   // The backend gets the whole scenario (a simulator reads its TRUE sections;

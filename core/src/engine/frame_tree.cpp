@@ -15,8 +15,9 @@ FrameTree FrameTree::Build(const RobotModel& model, const Observation& obs) {
   const Transform T_world_base =
       MakeTransform(RotZ(obs.base_pose.z()), Eigen::Vector3d(obs.base_pose.x(), obs.base_pose.y(), 0));
   t.Set("world", T_world_base.inverse());
-  if (model.neck.dof() == 2) {
-    const Transform T_base_head = model.neck.Forward(obs.neck_q);
+  const bool carrier_known = model.head_carrier.dof() == 0 || obs.carrier_q.size() == model.head_carrier.dof();
+  if (model.neck.dof() == 2 && carrier_known) {
+    const Transform T_base_head = model.T_base_head(obs.neck_q, obs.carrier_q);
     t.Set("head", T_base_head);
     const Transform T_base_left = T_base_head * model.T_head_cam;
     t.Set("head_left", T_base_left);

@@ -64,6 +64,8 @@ RobotModel RobotModel::FromScenario(const Value& scenario) {
 
   if (const Value* neck = need({"believed.neck", "robot.neck"})) attempt([&] { m.neck = DhChain::FromValue(*neck); });
   if (m.neck.dof() != 0 && m.neck.dof() != 2) problems.Add("the neck must have 2 joints (yaw, pitch)");
+  if (const Value* c = FindBelieved(scenario, {"believed.head_carrier", "robot.head_carrier"}))
+    attempt([&] { m.head_carrier = DhChain::FromValue(*c); });
   for (int i = 0; i < 2; ++i) {
     const std::string arm = kArmNames[i];
     if (const Value* a = need({"believed.arms." + arm, "robot.arms." + arm}))
@@ -91,6 +93,14 @@ RobotModel RobotModel::FromScenario(const Value& scenario) {
   }
   problems.ThrowIfAny(ExitCode::kConfig);
   return m;
+}
+
+Transform RobotModel::T_base_head(const Eigen::Vector2d& neck_q, const Eigen::VectorXd& carrier_q) const {
+  if (head_carrier.dof() == 0) return neck.Forward(neck_q);
+  if (carrier_q.size() != head_carrier.dof())
+    throw Error(ExitCode::kInternal, "head carrier: " + std::to_string(carrier_q.size()) + " joint angles for " +
+                                         std::to_string(head_carrier.dof()) + " joints");
+  return head_carrier.Forward(carrier_q) * neck.Forward(neck_q);
 }
 
 }  // namespace vgrasp

@@ -10,6 +10,7 @@ Command Command::Zero(int arm_dof) {
 
 bool Command::IsZero() const {
   if (!base_velocity.isZero(0) || !neck_q_dot.isZero(0)) return false;
+  if (carrier_q_dot.size() && !carrier_q_dot.isZero(0)) return false;
   for (const auto& q_dot : arm_q_dot)
     if (q_dot.size() && !q_dot.isZero(0)) return false;
   return true;

@@ -28,7 +28,10 @@ class RobotModel {
   // Throws Error(kConfig) listing every missing or bad key.
   static RobotModel FromScenario(const Value& scenario);
 
-  DhChain neck;                          // root base, tool head: T_base_head = neck.Forward(q)
+  DhChain neck;                          // root base (or the carrier's tool), tool head
+  // Optional head carrier (root base, tool = the neck's root): a manipulator
+  // holding the head for calibration, as in the chapter's experiment. dof 0: none.
+  DhChain head_carrier;
   std::array<DhChain, 2> arms;           // root base, tool hand
   Transform T_head_cam = Transform::Identity();     // head-eye calibration (left camera)
   Transform T_right_left = Transform::Identity();   // stereo rig extrinsics
@@ -37,6 +40,9 @@ class RobotModel {
   std::map<std::string, std::shared_ptr<CameraModel>> cameras;
 
   const CameraModel* camera(const std::string& name) const;
+  // T_base_head = head_carrier.Forward(carrier_q) · neck.Forward(neck_q)
+  // (the carrier factor only when there is one).
+  Transform T_base_head(const Eigen::Vector2d& neck_q, const Eigen::VectorXd& carrier_q = {}) const;
 };
 
 }  // namespace vgrasp

@@ -40,6 +40,9 @@ struct Observation {
   Eigen::Vector3d base_velocity = Eigen::Vector3d::Zero();
   Eigen::Vector2d neck_q = Eigen::Vector2d::Zero();      // yaw θ1, pitch θ2 (rad)
   Eigen::Vector2d neck_q_dot = Eigen::Vector2d::Zero();
+  // Joints of a head carrier (a manipulator holding the neck, as in the
+  // chapter's head-eye experiment); empty on a robot without one.
+  Eigen::VectorXd carrier_q, carrier_q_dot;
   std::array<ArmState, 2> arms;                           // 0 = left, 1 = right
   std::map<std::string, CameraFrame> cameras;
 };
@@ -51,6 +54,7 @@ enum class GripperCommand { kHold, kOpen, kClose };
 struct Command {
   Eigen::Vector3d base_velocity = Eigen::Vector3d::Zero();  // vx, vy (mm/s), wz (rad/s) in base
   Eigen::Vector2d neck_q_dot = Eigen::Vector2d::Zero();
+  Eigen::VectorXd carrier_q_dot;                             // head carrier joints; empty = zero
   std::array<Eigen::VectorXd, 2> arm_q_dot;                  // empty = zero
   std::array<GripperCommand, 2> gripper = {GripperCommand::kHold, GripperCommand::kHold};
 
