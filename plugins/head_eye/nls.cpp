@@ -219,6 +219,7 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   // on the geometry — a plain MAD or rms of the residuals (the ML estimate)
   // under-estimates the group that absorbs more. Gross outliers are left
   // out of the sums (below).
+  std::vector<bool> excluded(n, false);  // gross outliers, kept out of the variance sums
   auto vce_noise = [&](const std::vector<Residual6>& res) {
     double mad_rot = 0;
     Eigen::Vector3d mad_t;
@@ -232,14 +233,26 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
       sigma_t = keep_t;
     }
     // Only gross outliers are left out (4x the χ² bound in variance, as the
-    // robust start of FindOutlierSamples): the MAD of a few fitted residuals
-    // is itself low, and dropping clean samples would bias σ low.
+    // robust start of FindOutlierSamples): dropping clean samples would bias
+    // σ low. A sample's squared rotation and translation residual norms are
+    // compared with the median of those norms over the samples (the median of
+    // χ²₃ is 2.366): scale-free per group, and not fooled by anisotropic
+    // noise — depth noise ≫ lateral would inflate every sample's z against a
+    // MAD pooled over the components (that test dropped 2-4 of 9 clean
+    // simulated samples). Once out, a sample stays out, so the fixed point
+    // cannot cycle through the mask (it did, with period 3).
     const double bound = 4 * ChiSquareQuantile(1.0 - 0.01 / std::max(1, n), 3);
+    std::vector<double> rot2(n), t2(n);
+    for (int i = 0; i < n; ++i) {
+      rot2[i] = res[i].rot.squaredNorm();
+      t2[i] = res[i].t.squaredNorm();
+    }
+    const double med_rot2 = std::max(Median(rot2), 1e-300), med_t2 = std::max(Median(t2), 1e-300);
+    constexpr double kChi2_3Median = 2.36597;
     std::vector<bool> use(n, true);
     for (int i = 0; i < n; ++i) {
-      const double zr = (res[i].rot / mad_rot).squaredNorm();
-      const double zt = res[i].t.cwiseQuotient(mad_t).squaredNorm();
-      use[i] = zr <= bound && zt <= bound;
+      if (rot2[i] / med_rot2 * kChi2_3Median > bound || t2[i] / med_t2 * kChi2_3Median > bound) excluded[i] = true;
+      use[i] = !excluded[i];
     }
     ceres::Problem problem;
     build(&problem, 0, /*with_loss=*/false);

@@ -14,9 +14,11 @@ function(vgrasp_add_benchmark name)
   target_compile_definitions(${name} PRIVATE
     VGRASP_SHARED_DATA_DIR="${VGRASP_SHARED_DATA_DIR}"
     VGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    VGRASP_PLUGIN_DIR="${VGRASP_PLUGIN_OUTPUT_DIR}")
+    VGRASP_PLUGIN_DIR="${VGRASP_PLUGIN_OUTPUT_DIR}"
+    VGRASP_CLI="$<TARGET_FILE:vgrasp>")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
   add_dependencies(benchmarks ${name})
+  add_dependencies(${name} vgrasp)  # bench_head_eye_sim runs the CLI
 endfunction()
 file(GLOB VGRASP_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
 foreach(src ${VGRASP_BENCH_SOURCES})

@@ -51,7 +51,9 @@ std::string Bytes(const std::string& path) {
 // 0.091° / 2.0 mm (docs/benchmarks.md); seed 7, used here, was the worst of the
 // ten in translation (0.056°, 2.04 mm), not a hand-picked easy case. With the
 // variance-component noise scales: median 0.046° / 0.97 mm, max 0.072° /
-// 1.69 mm, seed 7 0.046° / 1.29 mm. Bounds
+// 1.69 mm, seed 7 0.046° / 1.29 mm; with their gross-outlier screen fixed
+// (bench_head_eye_sim, docs/benchmarks.md): median 0.049° / 1.05 mm, max
+// 0.072° / 1.69 mm, seed 7 1.26 mm. Bounds
 // ≈ 3σ of the estimates above: 0.2° and 3 mm — both below the error of the CAD
 // value the scenario starts from (0.6°, 3.3 mm).
 constexpr double kMaxRotationDeg = 0.2;
@@ -102,9 +104,9 @@ TEST(SimulateHeadEyeCli, CalibrationOnSimulatedImagesRecoversTheTruth) {
 //   noise of the 1.1 m budget above scale with Z² and Z).
 // - Motions: rotations about any axis (roll about the line of sight up to
 //   ±30°, yaw/pitch from ±100 mm offsets, ≥ 8° per motion), so R_X is fixed in
-//   all three directions: seeds 1-10 gave 0.021° median, 0.035° max.
-// - t_X inherits δθ_X × Z ≈ 0.02° × 700 mm ≈ 0.25 mm: measured 0.28 mm median,
-//   0.52 mm max (seed 7: 0.29 mm). The neck-only set of seed 7 above: 1.29 mm.
+//   all three directions: seeds 1-10 gave 0.017° median, 0.035° max.
+// - t_X inherits δθ_X × Z ≈ 0.02° × 700 mm ≈ 0.25 mm: measured 0.22 mm median,
+//   0.52 mm max (seed 7: 0.16 mm). The neck-only set of seed 7 above: 1.26 mm.
 // Bounds ≈ 3x the worst of the ten: 0.1° and 1.5 mm.
 TEST(SimulateHeadEyeCli, HeadCarrierMotionsCalibrateFromAllDirections) {
   TempDir dir;
@@ -144,6 +146,14 @@ TEST(SimulateHeadEyeCli, HeadCarrierMotionsCalibrateFromAllDirections) {
   EXPECT_LT(DegFromRad(d.rotation_rad), 0.1);
   EXPECT_LT(d.translation_mm, 1.5);
   EXPECT_EQ(cal.At("outliers").size(), 0u);
+  // The noise scales converge (the variance components of this set cycled
+  // with period 3 up to the 20-round limit while the gross-outlier screen used
+  // a MAD pooled over x, y, z: stereo depth noise is ~15x the lateral here).
+  const std::string message = cal.At("message").AsString();
+  const size_t at = message.find(" rounds");
+  ASSERT_NE(at, std::string::npos) << message;
+  const int rounds = std::stoi(message.substr(message.rfind(' ', at - 1) + 1));
+  EXPECT_LE(rounds, 8) << message;
 }
 
 TEST(SimulateHeadEyeCli, SameSeedSameDataset) {
