@@ -242,6 +242,8 @@ struct BoardPose {
   std::string message;
   Transform T_cam_pattern = Transform::Identity();
   double rms_px = 0;  // reprojection, both images
+  // Covariance of T_cam_pattern in HeadEyeSample's coordinates [δθ; δt] (rad, mm).
+  Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Identity();
 };
 
 // Stacked reprojection residuals (left then right, projected − measured) of
@@ -320,6 +322,17 @@ BoardPose MeasureBoardPose(const StereoRig& rig, const BoardGeometry& b, const s
   out.ok = true;
   out.T_cam_pattern = T;
   out.rms_px = std::sqrt(cost / (2.0 * n));  // per image point: |r|² summed over 2n points
+  // Covariance: σ̂² (JᵀJ)⁻¹ in the left perturbation [δt; δω] of the fit, σ̂²
+  // from the residuals (4n coordinates, 6 unknowns); then in the sample's
+  // coordinates: δθ = Rᵀ δω (pattern axes), δt_sample = δt − [t]× δω.
+  const double sigma2 = cost / std::max(1.0, 4.0 * n - 6.0);
+  const Eigen::Matrix<double, 6, 6> cov_left = sigma2 * (J.transpose() * J).inverse();
+  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+  M.block<3, 3>(0, 3) = T.linear().transpose();
+  M.block<3, 3>(3, 0) = Eigen::Matrix3d::Identity();
+  M.block<3, 3>(3, 3) = -Skew(T.translation());
+  out.cov = M * cov_left * M.transpose();
+  out.cov = 0.5 * (out.cov + out.cov.transpose()).eval();
   return out;
 }
 
@@ -482,6 +495,7 @@ int RunSimulateHeadEye(const SimulateHeadEyeOptions& opts, const Context& ctx) {
     HeadEyeSample s;
     s.T_base_head = model.T_base_head(o.neck_q, o.carrier_q);  // BELIEVED kinematics, observed angles
     s.T_cam_pattern = pose.T_cam_pattern;
+    s.cov_cam_pattern = pose.cov;
     ds.samples.push_back(s);
     reprojection_px.push_back(pose.rms_px);
     // Ground truth, for truth.yaml and the summary only.

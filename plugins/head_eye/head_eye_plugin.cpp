@@ -42,6 +42,7 @@ class Refined : public HeadEyeCalibrator {
     params_.noise = p.GetString("noise", "vce");
     params_.sigma_rot_deg = p.GetDouble("sigma_rot_deg", 0.1);
     params_.sigma_t_mm = p.GetDouble("sigma_t_mm", 1.0);
+    params_.covariance = p.GetString("covariance", "auto");
   }
   static ParamSchema Schema() {
     ParamSchema s;
@@ -59,7 +60,11 @@ class Refined : public HeadEyeCalibrator {
         .Number("sigma_rot_deg", 0.1, "noise: fixed — rotation noise of a camera pose, per axis (deg)")
         .Number("sigma_t_mm", 1.0, "noise: fixed — translation noise of a camera pose, per axis (mm)")
         .String("residual_frame", "camera", "compare each sample's pattern pose in the camera or in the base",
-                {"camera", "base"});
+                {"camera", "base"})
+        .String("covariance", "auto",
+                "auto: when every sample has cov_cam_pattern, weigh by it (scaled, plus isotropic noise, both by "
+                "variance components); ignore: never",
+                {"auto", "ignore"});
     return s;
   }
   HeadEyeResult Calibrate(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options) const override {

@@ -46,6 +46,10 @@ struct RefinedParams {
                                 // fixed: sigma_rot_deg / sigma_t_mm as given (known measurement noise)
   double sigma_rot_deg = 0.1;
   double sigma_t_mm = 1.0;
+  // auto: when every sample carries cov_cam_pattern (and noise is vce), the
+  // residual covariance is κ·C_i + σ_r²·I_rot + σ_t²·I_t, the three scales by
+  // variance components; ignore: the isotropic model only.
+  std::string covariance = "auto";
 };
 // Joint NLS over T_head_cam and T_base_pattern (nls.cpp).
 HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options,

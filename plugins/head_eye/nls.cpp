@@ -4,6 +4,8 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -64,6 +66,10 @@ struct SampleResidual {
   double inv_sigma_rot;
   Eigen::Vector3d inv_sigma_t;
   bool base_frame;  // residual of T_base_pattern_i vs Y (base axes) instead of T_cam_pattern_i
+  // Covariance weighting (camera frame only): r = L⁻¹·[rot; t] with L Lᵀ the
+  // sample's residual covariance; inv_sigma_* are then unused.
+  bool full_whitening = false;
+  Eigen::Matrix<double, 6, 6> L_inv = Eigen::Matrix<double, 6, 6>::Identity();
 
   template <typename T>
   bool operator()(const T* dX, const T* dY, T* r) const {
@@ -95,8 +101,15 @@ struct SampleResidual {
     const M3 R_err = R_meas.transpose().cast<T>() * R_pred;
     T w[3];
     ceres::RotationMatrixToAngleAxis(R_err.data(), w);
-    for (int k = 0; k < 3; ++k) r[k] = w[k] * T(inv_sigma_rot);
     const V3 dt = t_pred - t_meas.cast<T>();
+    if (full_whitening) {
+      Eigen::Matrix<T, 6, 1> raw;
+      raw << w[0], w[1], w[2], dt[0], dt[1], dt[2];
+      const Eigen::Matrix<T, 6, 1> white = L_inv.cast<T>() * raw;
+      for (int k = 0; k < 6; ++k) r[k] = white[k];
+      return true;
+    }
+    for (int k = 0; k < 3; ++k) r[k] = w[k] * T(inv_sigma_rot);
     for (int k = 0; k < 3; ++k) r[3 + k] = dt[k] * T(inv_sigma_t[k]);
     return true;
   }
@@ -161,16 +174,40 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   for (const auto& s : samples) scale_mm += s.T_cam_pattern.translation().norm() / n;
   scale_mm = std::max(scale_mm, 1e-12);
   const bool vce = params.noise == "vce";
+  // Covariance weighting: every sample has cov_cam_pattern (camera-frame
+  // residuals, joint mode, variance components). The residual covariance of
+  // sample i is κ·C_i + σ_r²·D_rot + σ_t²·D_t: the measured covariance up to a
+  // factor, plus isotropic noise the measurement does not know about (robot
+  // kinematics, unmodelled effects).
+  const bool use_cov = params.covariance != "ignore" && vce && !params.base_frame && !params.separable && n > 0 &&
+                       std::all_of(samples.begin(), samples.end(),
+                                   [](const HeadEyeSample& s) { return s.cov_cam_pattern.has_value(); });
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  double kappa = 1, var_r = 0, var_t = 0;
+  std::vector<Matrix6d> L_inv(use_cov ? n : 0, Matrix6d::Identity());
+  auto sample_cov = [&](int i) {
+    Matrix6d S = kappa * *samples[i].cov_cam_pattern;
+    S.diagonal().head<3>().array() += var_r;
+    S.diagonal().tail<3>().array() += var_t;
+    return S;
+  };
+  auto update_whitening = [&] {
+    for (int i = 0; i < n; ++i) {
+      const Eigen::LLT<Matrix6d> llt(sample_cov(i));
+      L_inv[i] = llt.matrixL().solve(Matrix6d::Identity());
+    }
+  };
 
   // Residual blocks of one problem at the current X, Y, whitened by σ.
   // stage 0: joint; 1: rotations only; 2: translations only (rotations fixed).
   double sigma_rot = 0;
   Eigen::Vector3d sigma_t = Eigen::Vector3d::Zero();
   double dX[6], dY[6];
-  auto build = [&](ceres::Problem* problem, int stage, bool with_loss) {
+  auto build = [&](ceres::Problem* problem, int stage, bool with_loss, bool raw = false) {
     std::fill(dX, dX + 6, 0.0);
     std::fill(dY, dY + 6, 0.0);
-    for (const auto& s : samples) {
+    for (int i = 0; i < n; ++i) {
+      const HeadEyeSample& s = samples[i];
       const Transform A = s.T_base_head.inverse();
       auto* f = new SampleResidual{A.rotation(),
                                    X.rotation(),
@@ -183,6 +220,10 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
                                    1.0 / sigma_rot,
                                    stage == 1 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(sigma_t.cwiseInverse()),
                                    params.base_frame};
+      if (use_cov) {
+        f->full_whitening = true;
+        f->L_inv = raw ? Matrix6d::Identity() : L_inv[i];
+      }
       ceres::LossFunction* loss = nullptr;
       const double a = params.loss_scale;
       if (with_loss && params.loss == "huber") loss = new ceres::HuberLoss(a);
@@ -220,6 +261,24 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   // under-estimates the group that absorbs more. Gross outliers are left
   // out of the sums (below).
   std::vector<bool> excluded(n, false);  // gross outliers, kept out of the variance sums
+  // Marks gross outliers in `excluded` and returns which samples the variance
+  // sums use (see the comment in vce_noise).
+  auto screen_gross_outliers = [&](const std::vector<Residual6>& res) {
+    const double bound = 4 * ChiSquareQuantile(1.0 - 0.01 / std::max(1, n), 3);
+    std::vector<double> rot2(n), t2(n);
+    for (int i = 0; i < n; ++i) {
+      rot2[i] = res[i].rot.squaredNorm();
+      t2[i] = res[i].t.squaredNorm();
+    }
+    const double med_rot2 = std::max(Median(rot2), 1e-300), med_t2 = std::max(Median(t2), 1e-300);
+    constexpr double kChi2_3Median = 2.36597;
+    std::vector<bool> use(n, true);
+    for (int i = 0; i < n; ++i) {
+      if (rot2[i] / med_rot2 * kChi2_3Median > bound || t2[i] / med_t2 * kChi2_3Median > bound) excluded[i] = true;
+      use[i] = !excluded[i];
+    }
+    return use;
+  };
   auto vce_noise = [&](const std::vector<Residual6>& res) {
     double mad_rot = 0;
     Eigen::Vector3d mad_t;
@@ -241,19 +300,7 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
     // MAD pooled over the components (that test dropped 2-4 of 9 clean
     // simulated samples). Once out, a sample stays out, so the fixed point
     // cannot cycle through the mask (it did, with period 3).
-    const double bound = 4 * ChiSquareQuantile(1.0 - 0.01 / std::max(1, n), 3);
-    std::vector<double> rot2(n), t2(n);
-    for (int i = 0; i < n; ++i) {
-      rot2[i] = res[i].rot.squaredNorm();
-      t2[i] = res[i].t.squaredNorm();
-    }
-    const double med_rot2 = std::max(Median(rot2), 1e-300), med_t2 = std::max(Median(t2), 1e-300);
-    constexpr double kChi2_3Median = 2.36597;
-    std::vector<bool> use(n, true);
-    for (int i = 0; i < n; ++i) {
-      if (rot2[i] / med_rot2 * kChi2_3Median > bound || t2[i] / med_t2 * kChi2_3Median > bound) excluded[i] = true;
-      use[i] = !excluded[i];
-    }
+    const std::vector<bool> use = screen_gross_outliers(res);
     ceres::Problem problem;
     build(&problem, 0, /*with_loss=*/false);
     ceres::Problem::EvaluateOptions eo;
@@ -295,6 +342,59 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
     }
   };
 
+  // Covariance weighting, the three scales (κ, σ_r², σ_t²) by variance
+  // components in Förstner's form for a general covariance Σ_i = Σ_k θ_k Q_ki:
+  // θ_k ← θ_k · (Σ_i e_iᵀ W_i Q_ki W_i e_i) / (Σ_i tr(P_ii Q_ki)), W_i = Σ_i⁻¹,
+  // P_ii = W_i − W_i J_i N⁻¹ J_iᵀ W_i the sample's block of the residual
+  // projector (N = Σ J_iᵀ W_i J_i), e, J the raw residuals and their Jacobian.
+  // Multiplicative, so the scales stay positive; a component the data do not
+  // need shrinks towards 0. Returns each component's share of the total
+  // variance (for the convergence test).
+  auto cov_components = [&](const std::vector<Residual6>& res) {
+    const std::vector<bool> use = screen_gross_outliers(res);
+    ceres::Problem problem;
+    build(&problem, 0, /*with_loss=*/false, /*raw=*/true);
+    ceres::Problem::EvaluateOptions eo;
+    eo.apply_loss_function = false;
+    ceres::CRSMatrix crs;
+    std::vector<double> e;
+    problem.Evaluate(eo, nullptr, &e, nullptr, &crs);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    for (int r = 0; r < crs.num_rows; ++r)
+      for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
+    Matrix6d D_rot = Matrix6d::Zero(), D_t = Matrix6d::Zero();
+    D_rot.diagonal().head<3>().setOnes();
+    D_t.diagonal().tail<3>().setOnes();
+    std::vector<Matrix6d> W(n);
+    Eigen::MatrixXd N = Eigen::MatrixXd::Zero(J.cols(), J.cols());
+    for (int i = 0; i < n; ++i) {
+      W[i] = sample_cov(i).inverse();
+      const auto Ji = J.middleRows(6 * i, 6);
+      N += Ji.transpose() * W[i] * Ji;
+    }
+    const Eigen::MatrixXd Ninv = N.completeOrthogonalDecomposition().pseudoInverse();
+    Eigen::Vector3d q = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero(), share = Eigen::Vector3d::Zero();
+    const double theta[3] = {kappa, var_r, var_t};
+    for (int i = 0; i < n; ++i) {
+      const Matrix6d Q[3] = {*samples[i].cov_cam_pattern, D_rot, D_t};
+      const auto Ji = J.middleRows(6 * i, 6);
+      const Matrix6d P = W[i] - W[i] * Ji * Ninv * Ji.transpose() * W[i];
+      const Eigen::Matrix<double, 6, 1> ei = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(e.data() + 6 * i);
+      const Eigen::Matrix<double, 6, 1> we = W[i] * ei;
+      for (int k = 0; k < 3; ++k) {
+        share[k] += theta[k] * (W[i] * Q[k]).trace() / (6.0 * n);
+        if (!use[i]) continue;
+        q[k] += we.dot(Q[k] * we);
+        t[k] += (P * Q[k]).trace();
+      }
+    }
+    double* target[3] = {&kappa, &var_r, &var_t};
+    const double floor[3] = {1e-12, 1e-18, 1e-18 * scale_mm * scale_mm};
+    for (int k = 0; k < 3; ++k)
+      if (t[k] > 1e-12 && q[k] > 0) *target[k] = std::max(theta[k] * q[k] / t[k], floor[k]);
+    return share;
+  };
+
   int total_iterations = 0;
   auto solve_stage = [&](int stage) {
     ceres::Problem problem;
@@ -325,7 +425,31 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   for (int round = 0; round < max_rounds; ++round) {
     ++rounds;
     const std::vector<Residual6> res = CameraResiduals(samples, X, Y, params.base_frame);
-    if (params.noise == "fixed") {
+    bool converged = false;
+    if (use_cov) {
+      if (round == 0) {
+        // Start: κ from the median whitened norm (χ²₆ has median 5.348), the
+        // isotropic part at a tenth of the robust scale in variance.
+        mad_noise(res);
+        std::vector<double> chi2(n);
+        for (int i = 0; i < n; ++i) {
+          Eigen::Matrix<double, 6, 1> e;
+          e << res[i].rot, res[i].t;
+          chi2[i] = e.dot(samples[i].cov_cam_pattern->ldlt().solve(e));
+        }
+        kappa = std::max(Median(chi2) / 5.348, 1e-12);
+        var_r = 0.1 * sigma_rot * sigma_rot;
+        var_t = 0.1 * sigma_t[0] * sigma_t[0];
+      } else {
+        const double before[3] = {kappa, var_r, var_t};
+        const Eigen::Vector3d share = cov_components(res);
+        const double after[3] = {kappa, var_r, var_t};
+        double change = 0;
+        for (int k = 0; k < 3; ++k) change = std::max(change, share[k] * std::abs(after[k] / before[k] - 1));
+        converged = round >= 2 && change < 1e-3;
+      }
+      update_whitening();
+    } else if (params.noise == "fixed") {
       sigma_rot = RadFromDeg(params.sigma_rot_deg);
       sigma_t.setConstant(params.sigma_t_mm);
     } else if (round == 0 || !vce) {
@@ -333,8 +457,9 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
     } else {
       vce_noise(res);
     }
-    const bool converged = vce && round >= 2 && std::abs(sigma_rot / prev_rot - 1) < 1e-3 &&
-                           (sigma_t.cwiseQuotient(prev_t) - Eigen::Vector3d::Ones()).cwiseAbs().maxCoeff() < 1e-3;
+    if (!use_cov)
+      converged = vce && round >= 2 && std::abs(sigma_rot / prev_rot - 1) < 1e-3 &&
+                  (sigma_t.cwiseQuotient(prev_t) - Eigen::Vector3d::Ones()).cwiseAbs().maxCoeff() < 1e-3;
     prev_rot = sigma_rot;
     prev_t = sigma_t;
     if (params.separable) {
@@ -348,12 +473,21 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   result.T_head_cam = X;
   result.T_base_pattern = Y;
   FinishHeadEyeResult(samples, &result, /*keep_base_pattern=*/true);
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "%s NLS over T_head_cam and T_base_pattern from shen2007, %s loss, %s noise, %d rounds, %d iterations; "
-                "noise estimate %.3g deg, [%.3g %.3g %.3g] mm",
-                params.separable ? "separable" : "joint", params.loss.c_str(), params.noise.c_str(), rounds,
-                total_iterations, DegFromRad(sigma_rot), sigma_t[0], sigma_t[1], sigma_t[2]);
+  char buf[320];
+  if (use_cov) {
+    std::snprintf(buf, sizeof buf,
+                  "joint NLS over T_head_cam and T_base_pattern from shen2007, %s loss, weighted by the samples' "
+                  "cov_cam_pattern, %d rounds, %d iterations; noise estimate: %.3g x the given covariance "
+                  "(%.3g x its σ), plus %.3g deg, %.3g mm isotropic",
+                  params.loss.c_str(), rounds, total_iterations, kappa, std::sqrt(kappa), DegFromRad(std::sqrt(var_r)),
+                  std::sqrt(var_t));
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "%s NLS over T_head_cam and T_base_pattern from shen2007, %s loss, %s noise, %d rounds, %d iterations; "
+                  "noise estimate %.3g deg, [%.3g %.3g %.3g] mm",
+                  params.separable ? "separable" : "joint", params.loss.c_str(), params.noise.c_str(), rounds,
+                  total_iterations, DegFromRad(sigma_rot), sigma_t[0], sigma_t[1], sigma_t[2]);
+  }
   result.message = buf;
   return result;
 }

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
@@ -12,6 +13,7 @@
 #include "vgrasp/calib/head_eye_dataset.h"
 #include "vgrasp/calib/head_eye_diagnostics.h"
 #include "vgrasp/io/yaml.h"
+#include "vgrasp/math/statistics.h"
 #include "vgrasp/plugin/registry.h"
 
 namespace vgrasp {
@@ -172,6 +174,176 @@ TEST(HeadEyeCli, NanOrInfIsBadInput) {
   EXPECT_EQ(r.exit_code, 4);
   EXPECT_NE(r.err.find("T_base_head holds NaN or Inf"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("(sample 1)"), std::string::npos) << r.err;
+}
+
+// Per-sample covariances of T_cam_pattern (dataset key cov_cam_pattern).
+// An anisotropic covariance as stereo gives it: depth (camera z) noise 12x the
+// lateral, tilt about the pattern's in-plane axes 4x the in-plane rotation,
+// and a rotation-translation correlation.
+Eigen::Matrix<double, 6, 6> StereoLikeCovariance(double sigma_rot_deg, double sigma_lateral_mm) {
+  Eigen::Matrix<double, 6, 6> L = Eigen::Matrix<double, 6, 6>::Zero();
+  const double r = RadFromDeg(sigma_rot_deg);
+  L.diagonal() << 4 * r, 4 * r, r, sigma_lateral_mm, sigma_lateral_mm, 12 * sigma_lateral_mm;
+  L(3, 1) = 0.5 * sigma_lateral_mm;  // correlated lateral translation and tilt
+  return L * L.transpose();
+}
+
+// Noise-free synthetic samples, then T_cam_pattern perturbed by draws from
+// each sample's covariance in its coordinates: R_true = R_meas·Exp(δθ),
+// t_true = t_meas + δt.
+std::vector<HeadEyeSample> SamplesWithCovariance(const testing::SyntheticHeadEye& truth, double sigma_rot_deg,
+                                                 double sigma_lateral_mm, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0, 1);
+  std::vector<HeadEyeSample> out = truth.samples;
+  const Eigen::Matrix<double, 6, 6> C = StereoLikeCovariance(sigma_rot_deg, sigma_lateral_mm);
+  const Eigen::Matrix<double, 6, 6> L = C.llt().matrixL();
+  for (auto& s : out) {
+    Eigen::Matrix<double, 6, 1> z;
+    for (int k = 0; k < 6; ++k) z[k] = g(rng);
+    const Eigen::Matrix<double, 6, 1> d = L * z;
+    const Transform T = s.T_cam_pattern;
+    s.T_cam_pattern = MakeTransform(T.rotation() * RotationFromAxisAngle(-d.head<3>()), T.translation() - d.tail<3>());
+    s.cov_cam_pattern = C;
+  }
+  return out;
+}
+
+TEST(HeadEyeCovariance, RoundTripsThroughTheDatasetFileInMetresAndMillimetres) {
+  TempDir dir;
+  const auto truth = testing::MakeSyntheticHeadEye({});
+  const auto samples = SamplesWithCovariance(truth, 0.05, 0.1, 3);
+  HeadEyeDataset ds;
+  ds.samples = samples;
+  SaveHeadEyeDataset(dir / "mm.yaml", ds, false);
+  const HeadEyeDataset back = LoadHeadEyeDataset(dir / "mm.yaml");
+  ASSERT_EQ(back.samples.size(), samples.size());
+  for (size_t i = 0; i < samples.size(); ++i) {
+    ASSERT_TRUE(back.samples[i].cov_cam_pattern.has_value());
+    EXPECT_LT((*back.samples[i].cov_cam_pattern - *samples[i].cov_cam_pattern).cwiseAbs().maxCoeff(), 1e-15);
+  }
+  // The same data in metres: translation rows/columns of the covariance scale
+  // by 1e-3 (rad·m) and 1e-6 (m²) in the file and come back in mm.
+  Value doc = HeadEyeDatasetToValue(ds);
+  doc.Set("units", "m");
+  Value list = Value::List();
+  for (size_t i = 0; i < samples.size(); ++i) {
+    Value item = doc.At("samples")[i];
+    Transform T_a = samples[i].T_base_head, T_b = samples[i].T_cam_pattern;
+    T_a.translation() *= 1e-3;
+    T_b.translation() *= 1e-3;
+    item.Set("T_base_head", TransformToValue(T_a));
+    item.Set("T_cam_pattern", TransformToValue(T_b));
+    Eigen::Matrix<double, 6, 6> C = *samples[i].cov_cam_pattern;
+    C.block<3, 3>(0, 3) *= 1e-3;
+    C.block<3, 3>(3, 0) *= 1e-3;
+    C.block<3, 3>(3, 3) *= 1e-6;
+    Value rows = Value::List();
+    for (int r = 0; r < 6; ++r) {
+      Value row = Value::List();
+      for (int c = 0; c < 6; ++c) row.Append(Value(C(r, c)));
+      rows.Append(row);
+    }
+    item.Set("cov_cam_pattern", rows);
+    list.Append(item);
+  }
+  doc.Set("samples", list);
+  const HeadEyeDataset in_m = HeadEyeDatasetFromValue(doc, "in_m");
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Eigen::Matrix<double, 6, 6>& C = *samples[i].cov_cam_pattern;
+    EXPECT_LT((*in_m.samples[i].cov_cam_pattern - C).cwiseAbs().maxCoeff(), 1e-9 * C.cwiseAbs().maxCoeff());
+  }
+  // `refined` gives the same answer from both (unit-independent with covariances too).
+  const HeadEyeResult a = Solve("refined", back.samples), b = Solve("refined", in_m.samples);
+  EXPECT_NE(a.message.find("cov_cam_pattern"), std::string::npos) << a.message;
+  const PoseDifference d = ComparePoses(a.T_head_cam, b.T_head_cam);
+  EXPECT_LT(d.translation_mm, 1e-6);
+  EXPECT_LT(DegFromRad(d.rotation_rad), 1e-6);
+}
+
+TEST(HeadEyeCovariance, BadCovarianceNamesTheSample) {
+  TempDir dir;
+  const auto truth = testing::MakeSyntheticHeadEye({});
+  HeadEyeDataset ds;
+  ds.samples = SamplesWithCovariance(truth, 0.05, 0.1, 3);
+  const Value good = HeadEyeDatasetToValue(ds);
+  struct Case {
+    std::string name;
+    std::function<void(Value*)> edit;
+    std::string expected;
+  };
+  auto with_cov = [&](int sample, const Eigen::MatrixXd& C) {
+    return [sample, C](Value* doc) {
+      Value list = doc->At("samples");
+      Value item = list[sample];
+      Value rows = Value::List();
+      for (int r = 0; r < C.rows(); ++r) {
+        Value row = Value::List();
+        for (int c = 0; c < C.cols(); ++c) row.Append(Value(C(r, c)));
+        rows.Append(row);
+      }
+      item.Set("cov_cam_pattern", rows);
+      Value out = Value::List();
+      for (size_t i = 0; i < list.size(); ++i) out.Append(static_cast<int>(i) == sample ? item : list[i]);
+      doc->Set("samples", out);
+    };
+  };
+  Eigen::Matrix<double, 6, 6> asym = *ds.samples[0].cov_cam_pattern;
+  asym(0, 5) += 1e-3;
+  Eigen::Matrix<double, 6, 6> indefinite = *ds.samples[0].cov_cam_pattern;
+  indefinite(5, 5) = -1;
+  Eigen::Matrix<double, 6, 6> nan = *ds.samples[0].cov_cam_pattern;
+  nan(2, 2) = std::nan("");
+  const std::vector<Case> cases = {
+      {"5x5", with_cov(2, Eigen::MatrixXd::Identity(5, 5)), "cov_cam_pattern: expected a 6x6 matrix"},
+      {"asymmetric", with_cov(3, asym), "cov_cam_pattern is not symmetric"},
+      {"indefinite", with_cov(4, indefinite), "cov_cam_pattern is not positive definite"},
+      {"nan", with_cov(5, nan), "cov_cam_pattern holds NaN or Inf"},
+  };
+  int sample = 2;
+  for (const auto& c : cases) {
+    Value doc = good;
+    c.edit(&doc);
+    const std::string path = dir / (c.name + ".yaml");
+    SaveTextFile(path, ToYaml(doc), false);
+    const auto r = RunCli(Calibrate("--data " + path));
+    EXPECT_EQ(r.exit_code, 4) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find("(sample " + std::to_string(sample) + ")"), std::string::npos) << c.name << ": " << r.err;
+    ++sample;
+  }
+}
+
+// With anisotropic camera noise of known covariance, weighing by it beats the
+// isotropic model, and the variance components recover the covariance's scale
+// (κ ≈ 1) with no isotropic part. 20 sets of 11 samples.
+TEST(HeadEyeCovariance, RefinedWeighsByTheCovarianceAndRecoversItsScale) {
+  std::vector<double> with_t, without_t, with_r, without_r, kappa;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    testing::SyntheticHeadEyeOptions o;
+    o.seed = seed;
+    const auto truth = testing::MakeSyntheticHeadEye(o);
+    const auto samples = SamplesWithCovariance(truth, 0.05, 0.1, 100 + seed);
+    const HeadEyeResult a = Solve("refined", samples);
+    const HeadEyeResult b = Reg().Create<HeadEyeCalibrator>("refined", ParseYaml("{covariance: ignore}", "p"))
+                                ->Calibrate(samples, {});
+    const PoseDifference da = ComparePoses(truth.T_head_cam, a.T_head_cam);
+    const PoseDifference db = ComparePoses(truth.T_head_cam, b.T_head_cam);
+    with_t.push_back(da.translation_mm);
+    without_t.push_back(db.translation_mm);
+    with_r.push_back(da.rotation_rad);
+    without_r.push_back(db.rotation_rad);
+    // "noise estimate: K x the given covariance"
+    const size_t at = a.message.find("noise estimate: ");
+    ASSERT_NE(at, std::string::npos) << a.message;
+    kappa.push_back(std::stod(a.message.substr(at + 16)));
+  }
+  std::cout << "median translation error: with covariance " << Median(with_t) << " mm, isotropic "
+            << Median(without_t) << " mm; rotation " << DegFromRad(Median(with_r)) << " vs "
+            << DegFromRad(Median(without_r)) << " deg; median kappa " << Median(kappa) << "\n";
+  EXPECT_LT(Median(with_t), 0.7 * Median(without_t));
+  EXPECT_LT(Median(with_r), 0.8 * Median(without_r));
+  EXPECT_NEAR(Median(kappa), 1.0, 0.3);
 }
 
 TEST(HeadEyeCli, MissingUnitsIsAConfigError) {

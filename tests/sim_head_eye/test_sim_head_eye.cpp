@@ -11,6 +11,7 @@
 #include <Eigen/SVD>
 
 #include "test_util.h"
+#include "vgrasp/calib/head_eye_dataset.h"
 #include "vgrasp/io/yaml.h"
 #include "vgrasp/math/rigid_transform.h"
 #include "vgrasp/math/rotation.h"
@@ -40,24 +41,23 @@ std::string Bytes(const std::string& path) {
 //   (≈2.4 mm) over the board's ±70…120 mm lever arms and √54 corners, reduced
 //   by the monocular (perspective) constraints of both views. Measured against
 //   the truth over 10 seeds: 0.075° rms rotation, 0.13–0.15 mm rms translation.
-// - T_head_cam rotation: averaging 9 board orientations through the 2-DOF
-//   neck (motions 5–12°, axes in the yaw/pitch plane only) gives
-//   δθ_X ≈ 2·σ_θ/√9 ≈ 0.05°.
-// - T_head_cam translation: the pattern's position in the head is measured to
-//   ~0.1 mm, but t_X = p_head_pattern − R_X·p_cam_pattern, so it inherits
-//   δθ_X × Z ≈ 0.05° × 1100 mm ≈ 1 mm (mostly along head z, set by the pitch
-//   motions only).
-// Over seeds 1–10 the command + `refined` gave median 0.056° / 1.2 mm, max
-// 0.091° / 2.0 mm (docs/benchmarks.md); seed 7, used here, was the worst of the
-// ten in translation (0.056°, 2.04 mm), not a hand-picked easy case. With the
-// variance-component noise scales: median 0.046° / 0.97 mm, max 0.072° /
-// 1.69 mm, seed 7 0.046° / 1.29 mm; with their gross-outlier screen fixed
-// (bench_head_eye_sim, docs/benchmarks.md): median 0.049° / 1.05 mm, max
-// 0.072° / 1.69 mm, seed 7 1.26 mm. Bounds
-// ≈ 3σ of the estimates above: 0.2° and 3 mm — both below the error of the CAD
-// value the scenario starts from (0.6°, 3.3 mm).
-constexpr double kMaxRotationDeg = 0.2;
-constexpr double kMaxTranslationMm = 3.0;
+//   The command writes this covariance per sample (cov_cam_pattern, from the
+//   fit's Jacobian and residuals); the test below checks it against the truth.
+// - `refined` weighs each direction by it, so the well-measured ones carry
+//   R_X: the board's lateral position (0.02 mm) moves by ~130 mm across the
+//   neck's yaw/pitch swings, δθ_X ≈ 0.02 mm / 130 mm / √8 ≈ 0.003° per axis
+//   from positions alone, plus the in-plane rotation; the poorly seen head-z
+//   direction (pitch motions only) is what is left.
+// - T_head_cam translation: t_X = p_head_pattern − R_X·p_cam_pattern inherits
+//   δθ_X × Z: 0.01–0.02° × 1100 mm ≈ 0.2–0.4 mm.
+// Over seeds 1–10 (bench_head_eye_sim, docs/benchmarks.md): median 0.027° /
+// 0.26 mm, max 0.048° / 0.77 mm; seed 7 0.019° / 0.13 mm. (With the isotropic
+// noise model — `covariance: ignore` — 0.049° / 1.05 mm median, 1.69 mm max:
+// the depth and tilt noise then leaked into R_X.) Bounds ≈ 2x the worst of the
+// ten: 0.1° and 1.5 mm, both well below the error of the CAD value the
+// scenario starts from (0.6°, 3.3 mm).
+constexpr double kMaxRotationDeg = 0.1;
+constexpr double kMaxTranslationMm = 1.5;
 
 TEST(SimulateHeadEyeCli, CalibrationOnSimulatedImagesRecoversTheTruth) {
   TempDir dir;
@@ -101,13 +101,15 @@ TEST(SimulateHeadEyeCli, CalibrationOnSimulatedImagesRecoversTheTruth) {
 // Scenario `headeye_carrier`: the head carried by a 6-DOF arm, as in the
 // chapter's experiment, with the board at ~0.7 m. Error budget (N = 8, seed 7):
 // - Board poses at 0.7 m: measured 0.034° / 0.07 mm rms (the depth and tilt
-//   noise of the 1.1 m budget above scale with Z² and Z).
+//   noise of the 1.1 m budget above scale with Z² and Z; lateral ~0.01 mm).
 // - Motions: rotations about any axis (roll about the line of sight up to
 //   ±30°, yaw/pitch from ±100 mm offsets, ≥ 8° per motion), so R_X is fixed in
-//   all three directions: seeds 1-10 gave 0.017° median, 0.035° max.
-// - t_X inherits δθ_X × Z ≈ 0.02° × 700 mm ≈ 0.25 mm: measured 0.22 mm median,
-//   0.52 mm max (seed 7: 0.16 mm). The neck-only set of seed 7 above: 1.26 mm.
-// Bounds ≈ 3x the worst of the ten: 0.1° and 1.5 mm.
+//   all three directions by the well-measured lateral positions and in-plane
+//   rotations: seeds 1-10 gave 0.003° median, 0.009° max.
+// - t_X inherits δθ_X × Z ≈ 0.003° × 700 mm ≈ 0.04 mm: measured 0.04 mm
+//   median, 0.12 mm max (seed 7: 0.04 mm). The neck-only set of seed 7 above:
+//   0.13 mm. (Isotropic noise model: 0.017° / 0.22 mm median.)
+// Bounds ≈ 3x the worst of the ten: 0.03° and 0.4 mm.
 TEST(SimulateHeadEyeCli, HeadCarrierMotionsCalibrateFromAllDirections) {
   TempDir dir;
   const std::string out = dir / "carried";
@@ -143,17 +145,64 @@ TEST(SimulateHeadEyeCli, HeadCarrierMotionsCalibrateFromAllDirections) {
   EXPECT_EQ(truth.At("moved_by").AsString(), "head_carrier");
   const PoseDifference d = ComparePoses(ReadTransform(truth.At("T_head_cam")), ReadTransform(cal.At("T_head_cam")));
   std::cout << "T_head_cam error (carrier): " << DegFromRad(d.rotation_rad) << " deg, " << d.translation_mm << " mm\n";
-  EXPECT_LT(DegFromRad(d.rotation_rad), 0.1);
-  EXPECT_LT(d.translation_mm, 1.5);
+  EXPECT_LT(DegFromRad(d.rotation_rad), 0.03);
+  EXPECT_LT(d.translation_mm, 0.4);
   EXPECT_EQ(cal.At("outliers").size(), 0u);
-  // The noise scales converge (the variance components of this set cycled
-  // with period 3 up to the 20-round limit while the gross-outlier screen used
-  // a MAD pooled over x, y, z: stereo depth noise is ~15x the lateral here).
-  const std::string message = cal.At("message").AsString();
-  const size_t at = message.find(" rounds");
-  ASSERT_NE(at, std::string::npos) << message;
-  const int rounds = std::stoi(message.substr(message.rfind(' ', at - 1) + 1));
-  EXPECT_LE(rounds, 8) << message;
+  EXPECT_NE(cal.At("message").AsString().find("weighted by the samples' cov_cam_pattern"), std::string::npos);
+  // The noise scales converge, weighted by the covariance or not (the
+  // isotropic model's variance components of this set cycled with period 3 up
+  // to the 20-round limit while the gross-outlier screen used a MAD pooled over
+  // x, y, z: stereo depth noise is ~15x the lateral here).
+  auto rounds_of = [](const std::string& message) {
+    const size_t at = message.find(" rounds");
+    EXPECT_NE(at, std::string::npos) << message;
+    return at == std::string::npos ? 999 : std::stoi(message.substr(message.rfind(' ', at - 1) + 1));
+  };
+  EXPECT_LE(rounds_of(cal.At("message").AsString()), 12) << cal.At("message").AsString();
+  r = RunCli("calibrate head-eye" + PluginArg() + " --data " + out +
+             "/dataset.yaml --method refined --param covariance=ignore --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Value iso = ParseJson(r.out);
+  EXPECT_EQ(iso.At("message").AsString().find("cov_cam_pattern"), std::string::npos);
+  EXPECT_LE(rounds_of(iso.At("message").AsString()), 8) << iso.At("message").AsString();
+  // Weighing by the covariance is what brings the error down: the isotropic
+  // model is several times further from the truth on this set (0.16 mm).
+  const PoseDifference d_iso =
+      ComparePoses(ReadTransform(truth.At("T_head_cam")), ReadTransform(iso.At("T_head_cam")));
+  EXPECT_GT(d_iso.translation_mm, 2 * d.translation_mm);
+}
+
+// The covariance `simulate head-eye` writes for each board pose matches the
+// pose's actual error against the truth: e = [log(R_measᵀR_true); t_true −
+// t_meas] gives eᵀC⁻¹e ~ χ²(6), mean 6. Pooled over the neck and carrier sets
+// of seed 7 (18 poses): measured 6.3 (κ ≈ 1.0-1.3 in `refined`: corner errors
+// are a little correlated). Bounds: 3-12.
+TEST(SimulateHeadEyeCli, BoardPoseCovarianceMatchesTheActualErrors) {
+  TempDir dir;
+  double sum = 0;
+  int count = 0;
+  for (const std::string scenario : {"headeye", "headeye_carrier"}) {
+    const std::string out = dir / scenario;
+    const CliResult r = RunCli(Simulate("--scenario " + scenario + " --motions 8 --seed 7 --out " + out));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const Value truth = LoadYamlFile(out + "/truth.yaml");
+    const Transform X = ReadTransform(truth.At("T_head_cam")), Y = ReadTransform(truth.At("T_base_pattern"));
+    const HeadEyeDataset ds = LoadHeadEyeDataset(out + "/dataset.yaml");
+    for (const HeadEyeSample& s : ds.samples) {
+      ASSERT_TRUE(s.cov_cam_pattern.has_value());
+      // The scenarios' kinematics are exact (no joint noise), so this is the true board pose.
+      const Transform T_true = (s.T_base_head * X).inverse() * Y;
+      Eigen::Matrix<double, 6, 1> e;
+      e << AxisAngleFromRotation(s.T_cam_pattern.rotation().transpose() * T_true.rotation()),
+          T_true.translation() - s.T_cam_pattern.translation();
+      sum += e.dot(s.cov_cam_pattern->ldlt().solve(e));
+      ++count;
+    }
+  }
+  const double mean = sum / count;
+  std::cout << "mean chi2 of the board pose errors: " << mean << " over " << count << " poses\n";
+  EXPECT_GT(mean, 3.0);
+  EXPECT_LT(mean, 12.0);
 }
 
 TEST(SimulateHeadEyeCli, SameSeedSameDataset) {

@@ -1,6 +1,8 @@
 // Head-eye dataset readers/writers (see head_eye_dataset.h, docs/formats.md).
 #include "vgrasp/calib/head_eye_dataset.h"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -279,6 +281,46 @@ Transform CheckedTransform(const Eigen::MatrixXd& M, const std::string& what, in
   return MakeTransform(Orthonormalize(R), M.block<3, 1>(0, 3) * scale_to_mm);
 }
 
+// samples[i].cov_cam_pattern: 6 rows of 6 numbers, symmetric positive
+// definite; the translation rows/columns are in the dataset's length unit.
+static std::optional<Eigen::Matrix<double, 6, 6>> CheckedCovariance(const Value& v, int sample, double scale_to_mm,
+                                                             ProblemList* problems) {
+  ErrorContext ctx = v.where();
+  ctx.sample = sample;
+  ctx.key = "samples[" + std::to_string(sample) + "].cov_cam_pattern";
+  if (!v.IsList() || v.size() != 6) {
+    problems->Add("cov_cam_pattern: expected a 6x6 matrix written as a list of 6 rows", ctx);
+    return std::nullopt;
+  }
+  Eigen::Matrix<double, 6, 6> C;
+  for (int r = 0; r < 6; ++r) {
+    const Value& row = v[r];
+    if (!row.IsList() || row.size() != 6) {
+      problems->Add("cov_cam_pattern: row " + std::to_string(r) + " must hold 6 numbers", ctx);
+      return std::nullopt;
+    }
+    for (int c = 0; c < 6; ++c) C(r, c) = row[c].AsDoubleAllowNonFinite();
+  }
+  if (!C.allFinite()) {
+    problems->Add("cov_cam_pattern holds NaN or Inf", ctx);
+    return std::nullopt;
+  }
+  const double asym = (C - C.transpose()).cwiseAbs().maxCoeff();
+  if (asym > 1e-6 * C.cwiseAbs().maxCoeff()) {
+    problems->Add("cov_cam_pattern is not symmetric (max |C - C^T| = " + std::to_string(asym) + ")", ctx);
+    return std::nullopt;
+  }
+  C = 0.5 * (C + C.transpose()).eval();
+  C.block<3, 3>(0, 3) *= scale_to_mm;
+  C.block<3, 3>(3, 0) *= scale_to_mm;
+  C.block<3, 3>(3, 3) *= scale_to_mm * scale_to_mm;
+  if (C.llt().info() != Eigen::Success || !(C.diagonal().minCoeff() > 0)) {
+    problems->Add("cov_cam_pattern is not positive definite", ctx);
+    return std::nullopt;
+  }
+  return C;
+}
+
 HeadEyeDataset HeadEyeDatasetFromValue(const Value& doc, const std::string& source) {
   if (!doc.IsMap()) throw Error(ExitCode::kConfig, "expected a map with `units` and `samples`", {source});
   HeadEyeDataset ds;
@@ -317,6 +359,7 @@ HeadEyeDataset HeadEyeDatasetFromValue(const Value& doc, const std::string& sour
     out.T_base_head = CheckedTransform(RowsMatrix(a, "T_base_head"), "T_base_head", sample, a.where(), scale, &problems);
     out.T_cam_pattern =
         CheckedTransform(RowsMatrix(b, "T_cam_pattern"), "T_cam_pattern", sample, b.where(), scale, &problems);
+    if (const Value* c = s.Find("cov_cam_pattern")) out.cov_cam_pattern = CheckedCovariance(*c, sample, scale, &problems);
     ds.samples.push_back(out);
   }
   problems.ThrowIfAny(ExitCode::kBadInput);
@@ -345,6 +388,15 @@ Value HeadEyeDatasetToValue(const HeadEyeDataset& ds) {
     Value item = Value::Map();
     item.Set("T_base_head", TransformToValue(s.T_base_head));
     item.Set("T_cam_pattern", TransformToValue(s.T_cam_pattern));
+    if (s.cov_cam_pattern) {
+      Value rows = Value::List();
+      for (int r = 0; r < 6; ++r) {
+        Value row = Value::List();
+        for (int c = 0; c < 6; ++c) row.Append(Value((*s.cov_cam_pattern)(r, c)));
+        rows.Append(row);
+      }
+      item.Set("cov_cam_pattern", rows);
+    }
     list.Append(item);
   }
   doc.Set("samples", list);
@@ -355,6 +407,11 @@ std::string HeadEyeDatasetToYaml(const HeadEyeDataset& ds) {
   std::string header = "# vgrasp head-eye dataset (docs/formats.md)";
   if (!ds.source.empty()) header += "; converted from " + ds.format + ": " + ds.source;
   header += "\n# T_base_head: robot pose of the moving part in the base; T_cam_pattern: vision.\n";
+  for (const HeadEyeSample& s : ds.samples) {
+    if (!s.cov_cam_pattern) continue;
+    header += "# cov_cam_pattern: covariance of T_cam_pattern, [dtheta (rad, pattern axes); dt (mm, camera axes)].\n";
+    break;
+  }
   return header + ToYaml(HeadEyeDatasetToValue(ds));
 }
 

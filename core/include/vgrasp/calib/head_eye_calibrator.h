@@ -15,6 +15,9 @@
 // in the same form by the dataset reader (see head_eye_dataset.h).
 #pragma once
 
+#include <Eigen/Core>
+
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +29,12 @@ namespace vgrasp {
 struct HeadEyeSample {
   Transform T_base_head;    // robot: head (or gripper) pose in base
   Transform T_cam_pattern;  // vision: pattern pose in camera
+  // Optional covariance of the T_cam_pattern measurement (rad², rad·mm, mm²) in
+  // the coordinates [δθ; δt]: R_true = R_meas·Exp(δθ) (δθ in pattern axes),
+  // t_true = t_meas + δt (camera axes). From the pose fit's Jacobian, e.g. by
+  // `vgrasp simulate head-eye`; `refined` weighs the samples by it when every
+  // sample has one (docs/algorithms.md).
+  std::optional<Eigen::Matrix<double, 6, 6>> cov_cam_pattern;
 };
 
 // How motion pairs (eq. 11) are formed from the samples: (i-1, i) as in the
