@@ -346,6 +346,31 @@ TEST(HeadEyeCovariance, RefinedWeighsByTheCovarianceAndRecoversItsScale) {
   EXPECT_NEAR(Median(kappa), 1.0, 0.3);
 }
 
+// A gross outlier among covariance-weighted samples (sample 4's board pose
+// turned by 10°, its covariance unchanged): the robust loss and the variance
+// components' screen keep the estimate near the clean one, and the outlier
+// rule names the sample.
+TEST(HeadEyeCovariance, AGrossOutlierIsNamedAndDoesNotMoveTheResult) {
+  testing::SyntheticHeadEyeOptions o;
+  o.seed = 4;
+  const auto truth = testing::MakeSyntheticHeadEye(o);
+  const auto clean = SamplesWithCovariance(truth, 0.05, 0.1, 104);
+  auto bad = clean;
+  bad[4].T_cam_pattern =
+      MakeTransform(bad[4].T_cam_pattern.rotation() * RotationFromAxisAngle(Eigen::Vector3d(RadFromDeg(10), 0, 0)),
+                    bad[4].T_cam_pattern.translation());
+  const HeadEyeResult a = Solve("refined", clean), b = Solve("refined", bad);
+  const PoseDifference da = ComparePoses(truth.T_head_cam, a.T_head_cam);
+  const PoseDifference db = ComparePoses(truth.T_head_cam, b.T_head_cam);
+  std::cout << "clean " << DegFromRad(da.rotation_rad) << " deg " << da.translation_mm << " mm; with outlier "
+            << DegFromRad(db.rotation_rad) << " deg " << db.translation_mm << " mm; " << b.message << "\n";
+  EXPECT_LT(DegFromRad(db.rotation_rad), 0.05);
+  EXPECT_LT(db.translation_mm, 1.0);
+  const std::vector<int> out = FindOutlierSamples(b.residuals);
+  EXPECT_NE(std::find(out.begin(), out.end(), 4), out.end());
+  EXPECT_LE(out.size(), 2u);
+}
+
 TEST(HeadEyeCli, MissingUnitsIsAConfigError) {
   TempDir dir;
   Write(dir / "d.yaml", DatasetText(testing::MakeSyntheticHeadEye({}).samples, ""));
