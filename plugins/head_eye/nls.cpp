@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "methods.h"
+#include "variance_components.h"
 #include "vgrasp/calib/head_eye_diagnostics.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/math/statistics.h"
@@ -343,15 +344,12 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   };
 
   // Covariance weighting, the three scales (κ, σ_r², σ_t²) by variance
-  // components in Förstner's form for a general covariance Σ_i = Σ_k θ_k Q_ki:
-  // θ_k ← θ_k · (Σ_i e_iᵀ W_i Q_ki W_i e_i) / (Σ_i tr(P_ii Q_ki)), W_i = Σ_i⁻¹,
-  // P_ii = W_i − W_i J_i N⁻¹ J_iᵀ W_i the sample's block of the residual
-  // projector (N = Σ J_iᵀ W_i J_i), e, J the raw residuals and their Jacobian.
-  // Multiplicative, so the scales stay positive; a component the data do not
-  // need shrinks towards 0. Returns each component's share of the total
-  // variance (for the convergence test).
+  // components in Förstner's general form (variance_components.h), from the
+  // raw residuals and Jacobian at the current solution. Returns each
+  // component's share of the total variance (for the convergence test).
   auto cov_components = [&](const std::vector<Residual6>& res) {
-    const std::vector<bool> use = screen_gross_outliers(res);
+    VarianceComponentProblem vc;
+    vc.use = screen_gross_outliers(res);
     ceres::Problem problem;
     build(&problem, 0, /*with_loss=*/false, /*raw=*/true);
     ceres::Problem::EvaluateOptions eo;
@@ -359,40 +357,21 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
     ceres::CRSMatrix crs;
     std::vector<double> e;
     problem.Evaluate(eo, nullptr, &e, nullptr, &crs);
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    vc.J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
     for (int r = 0; r < crs.num_rows; ++r)
-      for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
+      for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) vc.J(r, crs.cols[k]) = crs.values[k];
+    vc.e = Eigen::Map<const Eigen::VectorXd>(e.data(), static_cast<Eigen::Index>(e.size()));
     Matrix6d D_rot = Matrix6d::Zero(), D_t = Matrix6d::Zero();
     D_rot.diagonal().head<3>().setOnes();
     D_t.diagonal().tail<3>().setOnes();
-    std::vector<Matrix6d> W(n);
-    Eigen::MatrixXd N = Eigen::MatrixXd::Zero(J.cols(), J.cols());
-    for (int i = 0; i < n; ++i) {
-      W[i] = sample_cov(i).inverse();
-      const auto Ji = J.middleRows(6 * i, 6);
-      N += Ji.transpose() * W[i] * Ji;
-    }
-    const Eigen::MatrixXd Ninv = N.completeOrthogonalDecomposition().pseudoInverse();
-    Eigen::Vector3d q = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero(), share = Eigen::Vector3d::Zero();
-    const double theta[3] = {kappa, var_r, var_t};
-    for (int i = 0; i < n; ++i) {
-      const Matrix6d Q[3] = {*samples[i].cov_cam_pattern, D_rot, D_t};
-      const auto Ji = J.middleRows(6 * i, 6);
-      const Matrix6d P = W[i] - W[i] * Ji * Ninv * Ji.transpose() * W[i];
-      const Eigen::Matrix<double, 6, 1> ei = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(e.data() + 6 * i);
-      const Eigen::Matrix<double, 6, 1> we = W[i] * ei;
-      for (int k = 0; k < 3; ++k) {
-        share[k] += theta[k] * (W[i] * Q[k]).trace() / (6.0 * n);
-        if (!use[i]) continue;
-        q[k] += we.dot(Q[k] * we);
-        t[k] += (P * Q[k]).trace();
-      }
-    }
-    double* target[3] = {&kappa, &var_r, &var_t};
-    const double floor[3] = {1e-12, 1e-18, 1e-18 * scale_mm * scale_mm};
-    for (int k = 0; k < 3; ++k)
-      if (t[k] > 1e-12 && q[k] > 0) *target[k] = std::max(theta[k] * q[k] / t[k], floor[k]);
-    return share;
+    for (int i = 0; i < n; ++i) vc.Q.push_back({*samples[i].cov_cam_pattern, D_rot, D_t});
+    Eigen::VectorXd share;
+    const Eigen::VectorXd theta = ForstnerUpdate(vc, Eigen::Vector3d(kappa, var_r, var_t),
+                                                 Eigen::Vector3d(1e-12, 1e-18, 1e-18 * scale_mm * scale_mm), &share);
+    kappa = theta[0];
+    var_r = theta[1];
+    var_t = theta[2];
+    return Eigen::Vector3d(share);
   };
 
   int total_iterations = 0;
