@@ -336,6 +336,29 @@ BoardPose MeasureBoardPose(const StereoRig& rig, const BoardGeometry& b, const s
   return out;
 }
 
+// Covariance of the BELIEVED T_base_head from joint-angle noise σ_q (rad, each
+// reported joint independently), in HeadEyeSample's coordinates [δθ (head
+// axes); δt (base axes)]: Σ_j σ_q² g_j g_jᵀ with g_j the pose's derivative
+// with respect to joint j (numerical). Rank ≤ the number of joints.
+Eigen::Matrix<double, 6, 6> RobotPoseCovariance(const RobotModel& model, const Eigen::Vector2d& neck_q,
+                                                const Eigen::VectorXd& carrier_q, double sigma_q) {
+  const Transform T0 = model.T_base_head(neck_q, carrier_q);
+  Eigen::Matrix<double, 6, 6> C = Eigen::Matrix<double, 6, 6>::Zero();
+  const int joints = 2 + static_cast<int>(carrier_q.size());
+  const double h = 1e-6;  // rad
+  for (int j = 0; j < joints; ++j) {
+    Eigen::Vector2d qn = neck_q;
+    Eigen::VectorXd qc = carrier_q;
+    if (j < 2) qn[j] += h;
+    else qc[j - 2] += h;
+    const Transform T = model.T_base_head(qn, qc);
+    Eigen::Matrix<double, 6, 1> g;
+    g << AxisAngleFromRotation(T0.rotation().transpose() * T.rotation()) / h, (T.translation() - T0.translation()) / h;
+    C += sigma_q * sigma_q * g * g.transpose();
+  }
+  return C;
+}
+
 // Drives the neck to `target` by velocity commands (deadbeat: the commanded
 // velocity covers the remaining error in one control period, within the speed
 // limit) until it is there and still. Returns the last observation.
@@ -496,6 +519,8 @@ int RunSimulateHeadEye(const SimulateHeadEyeOptions& opts, const Context& ctx) {
     s.T_base_head = model.T_base_head(o.neck_q, o.carrier_q);  // BELIEVED kinematics, observed angles
     s.T_cam_pattern = pose.T_cam_pattern;
     s.cov_cam_pattern = pose.cov;
+    // The robot pose's covariance, when the scenario declares joint noise.
+    if (joint_noise > 0) s.cov_base_head = RobotPoseCovariance(model, o.neck_q, o.carrier_q, joint_noise);
     ds.samples.push_back(s);
     reprojection_px.push_back(pose.rms_px);
     // Ground truth, for truth.yaml and the summary only.

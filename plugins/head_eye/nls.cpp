@@ -183,11 +183,46 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   const bool use_cov = params.covariance != "ignore" && vce && !params.base_frame && !params.separable && n > 0 &&
                        std::all_of(samples.begin(), samples.end(),
                                    [](const HeadEyeSample& s) { return s.cov_cam_pattern.has_value(); });
+  // With cov_base_head on every sample too, a fourth term κ_r·G_i·A_i·G_iᵀ:
+  // the robot pose's covariance A_i carried into the residual by G_i, the
+  // residual's derivative with respect to the robot pose (numerical, at the
+  // current X, Y; a rotation error at the head moves the predicted pattern by
+  // the lever arm, which no isotropic term can say).
+  const bool use_robot_cov =
+      use_cov && std::all_of(samples.begin(), samples.end(),
+                             [](const HeadEyeSample& s) { return s.cov_base_head.has_value(); });
   using Matrix6d = Eigen::Matrix<double, 6, 6>;
-  double kappa = 1, var_r = 0, var_t = 0;
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  double kappa = 1, kappa_r = 0, var_r = 0, var_t = 0;
   std::vector<Matrix6d> L_inv(use_cov ? n : 0, Matrix6d::Identity());
+  std::vector<Matrix6d> Q_robot(use_robot_cov ? n : 0, Matrix6d::Zero());
+  auto update_robot_cofactors = [&] {
+    auto raw = [&](const Transform& T_base_head, const Transform& T_cam_pattern) {
+      const Transform pred = X.inverse() * T_base_head.inverse() * Y;
+      Vector6d r;
+      r << AxisAngleFromRotation(T_cam_pattern.rotation().transpose() * pred.rotation()),
+          pred.translation() - T_cam_pattern.translation();
+      return r;
+    };
+    for (int i = 0; i < n && use_robot_cov; ++i) {
+      const Transform& A = samples[i].T_base_head;
+      Matrix6d G;
+      for (int k = 0; k < 6; ++k) {
+        const double h = k < 3 ? 1e-6 : 1e-6 * scale_mm;
+        Eigen::Vector3d d = Eigen::Vector3d::Zero();
+        d[k % 3] = h;
+        const Transform plus = k < 3 ? MakeTransform(A.rotation() * RotationFromAxisAngle(d), A.translation())
+                                     : MakeTransform(A.rotation(), A.translation() + d);
+        const Transform minus = k < 3 ? MakeTransform(A.rotation() * RotationFromAxisAngle(-d), A.translation())
+                                      : MakeTransform(A.rotation(), A.translation() - d);
+        G.col(k) = (raw(plus, samples[i].T_cam_pattern) - raw(minus, samples[i].T_cam_pattern)) / (2 * h);
+      }
+      Q_robot[i] = G * *samples[i].cov_base_head * G.transpose();
+    }
+  };
   auto sample_cov = [&](int i) {
     Matrix6d S = kappa * *samples[i].cov_cam_pattern;
+    if (use_robot_cov) S += kappa_r * Q_robot[i];
     S.diagonal().head<3>().array() += var_r;
     S.diagonal().tail<3>().array() += var_t;
     return S;
@@ -364,14 +399,21 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
     Matrix6d D_rot = Matrix6d::Zero(), D_t = Matrix6d::Zero();
     D_rot.diagonal().head<3>().setOnes();
     D_t.diagonal().tail<3>().setOnes();
-    for (int i = 0; i < n; ++i) vc.Q.push_back({*samples[i].cov_cam_pattern, D_rot, D_t});
+    for (int i = 0; i < n; ++i) {
+      vc.Q.push_back({*samples[i].cov_cam_pattern, D_rot, D_t});
+      if (use_robot_cov) vc.Q.back().push_back(Q_robot[i]);
+    }
+    Eigen::VectorXd theta(use_robot_cov ? 4 : 3), floor(theta.size());
+    theta.head<3>() << kappa, var_r, var_t;
+    floor.head<3>() << 1e-12, 1e-18, 1e-18 * scale_mm * scale_mm;
+    if (use_robot_cov) theta[3] = kappa_r, floor[3] = 1e-12;
     Eigen::VectorXd share;
-    const Eigen::VectorXd theta = ForstnerUpdate(vc, Eigen::Vector3d(kappa, var_r, var_t),
-                                                 Eigen::Vector3d(1e-12, 1e-18, 1e-18 * scale_mm * scale_mm), &share);
+    theta = ForstnerUpdate(vc, theta, floor, &share);
     kappa = theta[0];
     var_r = theta[1];
     var_t = theta[2];
-    return Eigen::Vector3d(share);
+    if (use_robot_cov) kappa_r = theta[3];
+    return share;
   };
 
   int total_iterations = 0;
@@ -406,25 +448,29 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
     const std::vector<Residual6> res = CameraResiduals(samples, X, Y, params.base_frame);
     bool converged = false;
     if (use_cov) {
+      update_robot_cofactors();
       if (round == 0) {
-        // Start: κ from the median whitened norm (χ²₆ has median 5.348), the
-        // isotropic part at a tenth of the robust scale in variance.
+        // Start: κ (and κ_r) from the median whitened norm (χ²₆ has median
+        // 5.348), the isotropic part at a tenth of the robust scale in variance.
         mad_noise(res);
         std::vector<double> chi2(n);
         for (int i = 0; i < n; ++i) {
-          Eigen::Matrix<double, 6, 1> e;
+          Vector6d e;
           e << res[i].rot, res[i].t;
-          chi2[i] = e.dot(samples[i].cov_cam_pattern->ldlt().solve(e));
+          Matrix6d S = *samples[i].cov_cam_pattern;
+          if (use_robot_cov) S += Q_robot[i];
+          chi2[i] = e.dot(S.ldlt().solve(e));
         }
         kappa = std::max(Median(chi2) / 5.348, 1e-12);
+        if (use_robot_cov) kappa_r = kappa;
         var_r = 0.1 * sigma_rot * sigma_rot;
         var_t = 0.1 * sigma_t[0] * sigma_t[0];
       } else {
-        const double before[3] = {kappa, var_r, var_t};
-        const Eigen::Vector3d share = cov_components(res);
-        const double after[3] = {kappa, var_r, var_t};
+        const double before[4] = {kappa, var_r, var_t, kappa_r};
+        const Eigen::VectorXd share = cov_components(res);
+        const double after[4] = {kappa, var_r, var_t, kappa_r};
         double change = 0;
-        for (int k = 0; k < 3; ++k) change = std::max(change, share[k] * std::abs(after[k] / before[k] - 1));
+        for (int k = 0; k < share.size(); ++k) change = std::max(change, share[k] * std::abs(after[k] / before[k] - 1));
         converged = round >= 2 && change < 1e-3;
       }
       update_whitening();
@@ -452,8 +498,15 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   result.T_head_cam = X;
   result.T_base_pattern = Y;
   FinishHeadEyeResult(samples, &result, /*keep_base_pattern=*/true);
-  char buf[320];
-  if (use_cov) {
+  char buf[400];
+  if (use_robot_cov) {
+    std::snprintf(buf, sizeof buf,
+                  "joint NLS over T_head_cam and T_base_pattern from shen2007, %s loss, weighted by the samples' "
+                  "cov_cam_pattern and cov_base_head, %d rounds, %d iterations; noise estimate: %.3g x the given "
+                  "covariance (%.3g x its σ), %.3g x the robot's (%.3g x its σ), plus %.3g deg, %.3g mm isotropic",
+                  params.loss.c_str(), rounds, total_iterations, kappa, std::sqrt(kappa), kappa_r, std::sqrt(kappa_r),
+                  DegFromRad(std::sqrt(var_r)), std::sqrt(var_t));
+  } else if (use_cov) {
     std::snprintf(buf, sizeof buf,
                   "joint NLS over T_head_cam and T_base_pattern from shen2007, %s loss, weighted by the samples' "
                   "cov_cam_pattern, %d rounds, %d iterations; noise estimate: %.3g x the given covariance "

@@ -261,6 +261,57 @@ TEST(HeadEyeCovariance, RoundTripsThroughTheDatasetFileInMetresAndMillimetres) {
   EXPECT_LT(DegFromRad(d.rotation_rad), 1e-6);
 }
 
+// cov_base_head: read and written like cov_cam_pattern, but may be singular
+// (a 2-joint neck moves the head in 2 of 6 directions); for eye-to-hand data
+// the reader's inversion of the robot pose carries it along: a rank-1
+// covariance δδᵀ becomes δ'δ'ᵀ with δ' the first-order image of δ.
+TEST(HeadEyeCovariance, RobotPoseCovarianceMayBeSingularAndFollowsTheInversion) {
+  TempDir dir;
+  const auto truth = testing::MakeSyntheticHeadEye({});
+  HeadEyeDataset ds;
+  ds.samples = SamplesWithCovariance(truth, 0.05, 0.1, 3);
+  Eigen::Matrix<double, 6, 1> delta;
+  delta << 1e-4, -2e-4, 3e-4, 0.02, -0.01, 0.03;
+  for (auto& s : ds.samples) s.cov_base_head = (delta * delta.transpose()).eval();  // rank 1
+  SaveHeadEyeDataset(dir / "d.yaml", ds, false);
+  const HeadEyeDataset back = LoadHeadEyeDataset(dir / "d.yaml");
+  ASSERT_TRUE(back.samples[0].cov_base_head.has_value());
+  EXPECT_LT((*back.samples[0].cov_base_head - delta * delta.transpose()).cwiseAbs().maxCoeff(), 1e-18);
+  // Eye-to-hand form: A' = A⁻¹.
+  const std::vector<HeadEyeSample> inv = EyeInHandForm(back.samples, HeadEyeSetup::kEyeToHand);
+  const Transform& A = back.samples[0].T_base_head;
+  const Transform A_pert = MakeTransform(A.rotation() * RotationFromAxisAngle(delta.head<3>()),
+                                         A.translation() + delta.tail<3>());
+  const Transform A_inv = A.inverse(), A_pert_inv = A_pert.inverse();
+  Eigen::Matrix<double, 6, 1> image;
+  image << AxisAngleFromRotation(A_inv.rotation().transpose() * A_pert_inv.rotation()),
+      A_pert_inv.translation() - A_inv.translation();
+  const Eigen::Matrix<double, 6, 6> expected = image * image.transpose();
+  EXPECT_LT((*inv[0].cov_base_head - expected).cwiseAbs().maxCoeff(), 1e-3 * expected.cwiseAbs().maxCoeff());
+  // A negative direction is refused, naming the sample.
+  Value doc = HeadEyeDatasetToValue(ds);
+  Value list = Value::List();
+  for (size_t i = 0; i < ds.samples.size(); ++i) {
+    Value item = doc.At("samples")[i];
+    if (i == 3) {
+      Value rows = Value::List();
+      for (int r = 0; r < 6; ++r) {
+        Value row = Value::List();
+        for (int c = 0; c < 6; ++c) row.Append(Value(r == c ? (r == 2 ? -1.0 : 1.0) : 0.0));
+        rows.Append(row);
+      }
+      item.Set("cov_base_head", rows);
+    }
+    list.Append(item);
+  }
+  doc.Set("samples", list);
+  SaveTextFile(dir / "neg.yaml", ToYaml(doc), false);
+  const auto r = RunCli(Calibrate("--data " + (dir / "neg.yaml")));
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("cov_base_head is not positive semidefinite"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(sample 3)"), std::string::npos) << r.err;
+}
+
 TEST(HeadEyeCovariance, BadCovarianceNamesTheSample) {
   TempDir dir;
   const auto truth = testing::MakeSyntheticHeadEye({});

@@ -12,9 +12,11 @@
 
 #include "test_util.h"
 #include "vgrasp/calib/head_eye_dataset.h"
+#include "vgrasp/io/resources.h"
 #include "vgrasp/io/yaml.h"
 #include "vgrasp/math/rigid_transform.h"
 #include "vgrasp/math/rotation.h"
+#include "vgrasp/math/statistics.h"
 
 namespace vgrasp {
 namespace {
@@ -203,6 +205,54 @@ TEST(SimulateHeadEyeCli, BoardPoseCovarianceMatchesTheActualErrors) {
   std::cout << "mean chi2 of the board pose errors: " << mean << " over " << count << " poses\n";
   EXPECT_GT(mean, 3.0);
   EXPECT_LT(mean, 12.0);
+}
+
+// Joint-angle noise (sim.joint_noise_deg 0.02°, on every reported joint of
+// carrier and neck): the dataset then also carries each robot pose's
+// covariance (cov_base_head, the joint noise through the believed kinematics),
+// and `refined` weighs by both, finding the robot's scale near 1. Over seeds
+// 1-5 its median error is well below the isotropic model's (measured 0.084° /
+// 0.82 mm against 0.169° / 1.69 mm; seeds 1-10 in docs/benchmarks.md).
+TEST(SimulateHeadEyeCli, JointNoiseIsWeighedThroughTheKinematics) {
+  TempDir dir;
+  std::string text = *EmbeddedResource("scenarios/headeye_carrier.yaml");
+  const size_t at = text.find("joint_noise_deg: 0.0");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::string("joint_noise_deg: 0.0").size(), "joint_noise_deg: 0.02");
+  const std::string scenario = dir / "noisy_joints.yaml";
+  std::ofstream(scenario) << text;
+  std::vector<double> rot_cov, rot_iso, trans_cov, trans_iso;
+  for (int seed = 1; seed <= 5; ++seed) {
+    const std::string out = dir / ("s" + std::to_string(seed));
+    CliResult r = RunCli(Simulate("--scenario " + scenario + " --motions 8 --seed " + std::to_string(seed) +
+                                  " --out " + out));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const HeadEyeDataset ds = LoadHeadEyeDataset(out + "/dataset.yaml");
+    ASSERT_TRUE(ds.samples[0].cov_base_head.has_value());
+    const Transform X_true = ReadTransform(LoadYamlFile(out + "/truth.yaml").At("T_head_cam"));
+    for (const bool iso : {false, true}) {
+      r = RunCli("calibrate head-eye" + PluginArg() + " --data " + out + "/dataset.yaml --json" +
+                 (iso ? " --param covariance=ignore" : ""));
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      const Value cal = ParseJson(r.out);
+      const PoseDifference d = ComparePoses(X_true, ReadTransform(cal.At("T_head_cam")));
+      (iso ? rot_iso : rot_cov).push_back(DegFromRad(d.rotation_rad));
+      (iso ? trans_iso : trans_cov).push_back(d.translation_mm);
+      const std::string message = cal.At("message").AsString();
+      if (iso || seed != 1) continue;
+      EXPECT_NE(message.find("cov_cam_pattern and cov_base_head"), std::string::npos) << message;
+      // "..., K x the robot's (...": the robot covariance's scale.
+      const size_t k = message.find(" x the robot's");
+      ASSERT_NE(k, std::string::npos) << message;
+      const double kappa_r = std::stod(message.substr(message.rfind(' ', k - 1) + 1));
+      EXPECT_GT(kappa_r, 0.3) << message;
+      EXPECT_LT(kappa_r, 3.0) << message;
+    }
+  }
+  std::cout << "median error, cov + robot: " << Median(rot_cov) << " deg " << Median(trans_cov)
+            << " mm; isotropic: " << Median(rot_iso) << " deg " << Median(trans_iso) << " mm\n";
+  EXPECT_LT(Median(trans_cov), 0.7 * Median(trans_iso));
+  EXPECT_LT(Median(rot_cov), 0.7 * Median(rot_iso));
 }
 
 TEST(SimulateHeadEyeCli, SameSeedSameDataset) {

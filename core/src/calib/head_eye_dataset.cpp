@@ -2,6 +2,7 @@
 #include "vgrasp/calib/head_eye_dataset.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -281,41 +282,51 @@ Transform CheckedTransform(const Eigen::MatrixXd& M, const std::string& what, in
   return MakeTransform(Orthonormalize(R), M.block<3, 1>(0, 3) * scale_to_mm);
 }
 
-// samples[i].cov_cam_pattern: 6 rows of 6 numbers, symmetric positive
-// definite; the translation rows/columns are in the dataset's length unit.
-static std::optional<Eigen::Matrix<double, 6, 6>> CheckedCovariance(const Value& v, int sample, double scale_to_mm,
+// samples[i].<key> (cov_cam_pattern, cov_base_head): 6 rows of 6 numbers,
+// symmetric, positive definite (or semidefinite, semidefinite_ok); the
+// translation rows/columns are in the dataset's length unit.
+static std::optional<Eigen::Matrix<double, 6, 6>> CheckedCovariance(const Value& v, const std::string& key, bool semidefinite_ok, int sample, double scale_to_mm,
                                                              ProblemList* problems) {
   ErrorContext ctx = v.where();
   ctx.sample = sample;
-  ctx.key = "samples[" + std::to_string(sample) + "].cov_cam_pattern";
+  ctx.key = "samples[" + std::to_string(sample) + "]." + key;
   if (!v.IsList() || v.size() != 6) {
-    problems->Add("cov_cam_pattern: expected a 6x6 matrix written as a list of 6 rows", ctx);
+    problems->Add(key + ": expected a 6x6 matrix written as a list of 6 rows", ctx);
     return std::nullopt;
   }
   Eigen::Matrix<double, 6, 6> C;
   for (int r = 0; r < 6; ++r) {
     const Value& row = v[r];
     if (!row.IsList() || row.size() != 6) {
-      problems->Add("cov_cam_pattern: row " + std::to_string(r) + " must hold 6 numbers", ctx);
+      problems->Add(key + ": row " + std::to_string(r) + " must hold 6 numbers", ctx);
       return std::nullopt;
     }
     for (int c = 0; c < 6; ++c) C(r, c) = row[c].AsDoubleAllowNonFinite();
   }
   if (!C.allFinite()) {
-    problems->Add("cov_cam_pattern holds NaN or Inf", ctx);
+    problems->Add(key + " holds NaN or Inf", ctx);
     return std::nullopt;
   }
   const double asym = (C - C.transpose()).cwiseAbs().maxCoeff();
   if (asym > 1e-6 * C.cwiseAbs().maxCoeff()) {
-    problems->Add("cov_cam_pattern is not symmetric (max |C - C^T| = " + std::to_string(asym) + ")", ctx);
+    problems->Add(key + " is not symmetric (max |C - C^T| = " + std::to_string(asym) + ")", ctx);
     return std::nullopt;
   }
   C = 0.5 * (C + C.transpose()).eval();
   C.block<3, 3>(0, 3) *= scale_to_mm;
   C.block<3, 3>(3, 0) *= scale_to_mm;
   C.block<3, 3>(3, 3) *= scale_to_mm * scale_to_mm;
-  if (C.llt().info() != Eigen::Success || !(C.diagonal().minCoeff() > 0)) {
-    problems->Add("cov_cam_pattern is not positive definite", ctx);
+  // The camera's covariance must be positive definite (it is what weighs the
+  // sample); the robot's may be singular (a 2-joint neck moves the head in
+  // 2 of 6 directions), only not negative.
+  if (semidefinite_ok) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(C);
+    if (eig.eigenvalues().minCoeff() < -1e-9 * std::max(eig.eigenvalues().maxCoeff(), 1e-300)) {
+      problems->Add(key + " is not positive semidefinite", ctx);
+      return std::nullopt;
+    }
+  } else if (C.llt().info() != Eigen::Success || !(C.diagonal().minCoeff() > 0)) {
+    problems->Add(key + " is not positive definite", ctx);
     return std::nullopt;
   }
   return C;
@@ -359,7 +370,10 @@ HeadEyeDataset HeadEyeDatasetFromValue(const Value& doc, const std::string& sour
     out.T_base_head = CheckedTransform(RowsMatrix(a, "T_base_head"), "T_base_head", sample, a.where(), scale, &problems);
     out.T_cam_pattern =
         CheckedTransform(RowsMatrix(b, "T_cam_pattern"), "T_cam_pattern", sample, b.where(), scale, &problems);
-    if (const Value* c = s.Find("cov_cam_pattern")) out.cov_cam_pattern = CheckedCovariance(*c, sample, scale, &problems);
+    if (const Value* c = s.Find("cov_cam_pattern"))
+      out.cov_cam_pattern = CheckedCovariance(*c, "cov_cam_pattern", false, sample, scale, &problems);
+    if (const Value* c = s.Find("cov_base_head"))
+      out.cov_base_head = CheckedCovariance(*c, "cov_base_head", true, sample, scale, &problems);
     ds.samples.push_back(out);
   }
   problems.ThrowIfAny(ExitCode::kBadInput);
@@ -388,15 +402,17 @@ Value HeadEyeDatasetToValue(const HeadEyeDataset& ds) {
     Value item = Value::Map();
     item.Set("T_base_head", TransformToValue(s.T_base_head));
     item.Set("T_cam_pattern", TransformToValue(s.T_cam_pattern));
-    if (s.cov_cam_pattern) {
+    auto covariance_value = [](const Eigen::Matrix<double, 6, 6>& C) {
       Value rows = Value::List();
       for (int r = 0; r < 6; ++r) {
         Value row = Value::List();
-        for (int c = 0; c < 6; ++c) row.Append(Value((*s.cov_cam_pattern)(r, c)));
+        for (int c = 0; c < 6; ++c) row.Append(Value(C(r, c)));
         rows.Append(row);
       }
-      item.Set("cov_cam_pattern", rows);
-    }
+      return rows;
+    };
+    if (s.cov_base_head) item.Set("cov_base_head", covariance_value(*s.cov_base_head));
+    if (s.cov_cam_pattern) item.Set("cov_cam_pattern", covariance_value(*s.cov_cam_pattern));
     list.Append(item);
   }
   doc.Set("samples", list);
@@ -407,11 +423,15 @@ std::string HeadEyeDatasetToYaml(const HeadEyeDataset& ds) {
   std::string header = "# vgrasp head-eye dataset (docs/formats.md)";
   if (!ds.source.empty()) header += "; converted from " + ds.format + ": " + ds.source;
   header += "\n# T_base_head: robot pose of the moving part in the base; T_cam_pattern: vision.\n";
+  bool cam = false, robot = false;
   for (const HeadEyeSample& s : ds.samples) {
-    if (!s.cov_cam_pattern) continue;
-    header += "# cov_cam_pattern: covariance of T_cam_pattern, [dtheta (rad, pattern axes); dt (mm, camera axes)].\n";
-    break;
+    cam = cam || s.cov_cam_pattern.has_value();
+    robot = robot || s.cov_base_head.has_value();
   }
+  if (robot)
+    header += "# cov_base_head: covariance of T_base_head, [dtheta (rad, head axes); dt (mm, base axes)].\n";
+  if (cam)
+    header += "# cov_cam_pattern: covariance of T_cam_pattern, [dtheta (rad, pattern axes); dt (mm, camera axes)].\n";
   return header + ToYaml(HeadEyeDatasetToValue(ds));
 }
 
@@ -422,7 +442,20 @@ void SaveHeadEyeDataset(const std::string& path, const HeadEyeDataset& ds, bool 
 std::vector<HeadEyeSample> EyeInHandForm(const std::vector<HeadEyeSample>& samples, HeadEyeSetup setup) {
   if (setup == HeadEyeSetup::kEyeInHand) return samples;
   std::vector<HeadEyeSample> out = samples;
-  for (auto& s : out) s.T_base_head = s.T_base_head.inverse();
+  for (auto& s : out) {
+    // A' = A⁻¹. With R_true = R·Exp(δθ), t_true = t + δt: δθ' = −R·δθ and
+    // δt' = −Rᵀ·δt − [Rᵀt]×·δθ, to first order.
+    if (s.cov_base_head) {
+      const Eigen::Matrix3d R = s.T_base_head.rotation();
+      const Eigen::Vector3d t = s.T_base_head.translation();
+      Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+      M.block<3, 3>(0, 0) = -R;
+      M.block<3, 3>(3, 0) = -Skew(R.transpose() * t);
+      M.block<3, 3>(3, 3) = -R.transpose();
+      s.cov_base_head = (M * *s.cov_base_head * M.transpose()).eval();
+    }
+    s.T_base_head = s.T_base_head.inverse();
+  }
   return out;
 }
 

@@ -35,6 +35,10 @@ struct HeadEyeSample {
   // `vgrasp simulate head-eye`; `refined` weighs the samples by it when every
   // sample has one (docs/algorithms.md).
   std::optional<Eigen::Matrix<double, 6, 6>> cov_cam_pattern;
+  // Optional covariance of the robot pose T_base_head, likewise [δθ; δt]:
+  // R_true = R_meas·Exp(δθ) (head axes), t_true = t_meas + δt (base axes) —
+  // e.g. joint-angle noise through the kinematics. Used with cov_cam_pattern.
+  std::optional<Eigen::Matrix<double, 6, 6>> cov_base_head;
 };
 
 // How motion pairs (eq. 11) are formed from the samples: (i-1, i) as in the
