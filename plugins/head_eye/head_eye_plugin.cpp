@@ -62,8 +62,8 @@ class Refined : public HeadEyeCalibrator {
         .String("residual_frame", "camera", "compare each sample's pattern pose in the camera or in the base",
                 {"camera", "base"})
         .String("covariance", "auto",
-                "auto: when every sample has cov_cam_pattern, weigh by it (scaled, plus isotropic noise, both by "
-                "variance components); ignore: never",
+                "auto: when every sample has cov_cam_pattern (and cov_base_head), weigh by them (each scaled, plus "
+                "isotropic noise, all by variance components); ignore: never",
                 {"auto", "ignore"});
     return s;
   }
