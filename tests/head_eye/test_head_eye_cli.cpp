@@ -176,6 +176,19 @@ TEST(HeadEyeCli, NanOrInfIsBadInput) {
   EXPECT_NE(r.err.find("(sample 1)"), std::string::npos) << r.err;
 }
 
+// The dataset document `doc` with samples[sample].key set to `value`.
+Value WithSampleKey(const Value& doc, int sample, const std::string& key, const Value& value) {
+  Value out = doc;
+  Value list = Value::List();
+  for (size_t i = 0; i < doc.At("samples").size(); ++i) {
+    Value item = doc.At("samples")[i];
+    if (static_cast<int>(i) == sample) item.Set(key, value);
+    list.Append(item);
+  }
+  out.Set("samples", list);
+  return out;
+}
+
 // Per-sample covariances of T_cam_pattern (dataset key cov_cam_pattern).
 // An anisotropic covariance as stereo gives it: depth (camera z) noise 12x the
 // lateral, tilt about the pattern's in-plane axes 4x the in-plane rotation,
@@ -238,13 +251,7 @@ TEST(HeadEyeCovariance, RoundTripsThroughTheDatasetFileInMetresAndMillimetres) {
     C.block<3, 3>(0, 3) *= 1e-3;
     C.block<3, 3>(3, 0) *= 1e-3;
     C.block<3, 3>(3, 3) *= 1e-6;
-    Value rows = Value::List();
-    for (int r = 0; r < 6; ++r) {
-      Value row = Value::List();
-      for (int c = 0; c < 6; ++c) row.Append(Value(C(r, c)));
-      rows.Append(row);
-    }
-    item.Set("cov_cam_pattern", rows);
+    item.Set("cov_cam_pattern", MatrixToValue(C));
     list.Append(item);
   }
   doc.Set("samples", list);
@@ -289,22 +296,9 @@ TEST(HeadEyeCovariance, RobotPoseCovarianceMayBeSingularAndFollowsTheInversion) 
   const Eigen::Matrix<double, 6, 6> expected = image * image.transpose();
   EXPECT_LT((*inv[0].cov_base_head - expected).cwiseAbs().maxCoeff(), 1e-3 * expected.cwiseAbs().maxCoeff());
   // A negative direction is refused, naming the sample.
-  Value doc = HeadEyeDatasetToValue(ds);
-  Value list = Value::List();
-  for (size_t i = 0; i < ds.samples.size(); ++i) {
-    Value item = doc.At("samples")[i];
-    if (i == 3) {
-      Value rows = Value::List();
-      for (int r = 0; r < 6; ++r) {
-        Value row = Value::List();
-        for (int c = 0; c < 6; ++c) row.Append(Value(r == c ? (r == 2 ? -1.0 : 1.0) : 0.0));
-        rows.Append(row);
-      }
-      item.Set("cov_base_head", rows);
-    }
-    list.Append(item);
-  }
-  doc.Set("samples", list);
+  Eigen::Matrix<double, 6, 6> negative = Eigen::Matrix<double, 6, 6>::Identity();
+  negative(2, 2) = -1;
+  const Value doc = WithSampleKey(HeadEyeDatasetToValue(ds), 3, "cov_base_head", MatrixToValue(negative));
   SaveTextFile(dir / "neg.yaml", ToYaml(doc), false);
   const auto r = RunCli(Calibrate("--data " + (dir / "neg.yaml")));
   EXPECT_EQ(r.exit_code, 4) << r.err;
@@ -324,20 +318,7 @@ TEST(HeadEyeCovariance, BadCovarianceNamesTheSample) {
     std::string expected;
   };
   auto with_cov = [&](int sample, const Eigen::MatrixXd& C) {
-    return [sample, C](Value* doc) {
-      Value list = doc->At("samples");
-      Value item = list[sample];
-      Value rows = Value::List();
-      for (int r = 0; r < C.rows(); ++r) {
-        Value row = Value::List();
-        for (int c = 0; c < C.cols(); ++c) row.Append(Value(C(r, c)));
-        rows.Append(row);
-      }
-      item.Set("cov_cam_pattern", rows);
-      Value out = Value::List();
-      for (size_t i = 0; i < list.size(); ++i) out.Append(static_cast<int>(i) == sample ? item : list[i]);
-      doc->Set("samples", out);
-    };
+    return [sample, C](Value* doc) { *doc = WithSampleKey(*doc, sample, "cov_cam_pattern", MatrixToValue(C)); };
   };
   Eigen::Matrix<double, 6, 6> asym = *ds.samples[0].cov_cam_pattern;
   asym(0, 5) += 1e-3;

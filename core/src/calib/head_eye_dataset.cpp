@@ -402,17 +402,8 @@ Value HeadEyeDatasetToValue(const HeadEyeDataset& ds) {
     Value item = Value::Map();
     item.Set("T_base_head", TransformToValue(s.T_base_head));
     item.Set("T_cam_pattern", TransformToValue(s.T_cam_pattern));
-    auto covariance_value = [](const Eigen::Matrix<double, 6, 6>& C) {
-      Value rows = Value::List();
-      for (int r = 0; r < 6; ++r) {
-        Value row = Value::List();
-        for (int c = 0; c < 6; ++c) row.Append(Value(C(r, c)));
-        rows.Append(row);
-      }
-      return rows;
-    };
-    if (s.cov_base_head) item.Set("cov_base_head", covariance_value(*s.cov_base_head));
-    if (s.cov_cam_pattern) item.Set("cov_cam_pattern", covariance_value(*s.cov_cam_pattern));
+    if (s.cov_base_head) item.Set("cov_base_head", MatrixToValue(*s.cov_base_head));
+    if (s.cov_cam_pattern) item.Set("cov_cam_pattern", MatrixToValue(*s.cov_cam_pattern));
     list.Append(item);
   }
   doc.Set("samples", list);
