@@ -121,6 +121,17 @@ struct Residual6 {
   Eigen::Vector3d t;    // mm, camera axes
 };
 
+// The camera-frame residual of one sample (what SampleResidual computes):
+// the predicted pattern pose X⁻¹ · T_base_head⁻¹ · Y against the measured one.
+Residual6 PatternInCameraResidual(const Transform& T_base_head, const Transform& T_cam_pattern, const Transform& X,
+                                  const Transform& Y) {
+  const Transform pred = X.inverse() * T_base_head.inverse() * Y;
+  Residual6 r;
+  r.rot = AxisAngleFromRotation(T_cam_pattern.rotation().transpose() * pred.rotation());
+  r.t = pred.translation() - T_cam_pattern.translation();
+  return r;
+}
+
 std::vector<Residual6> CameraResiduals(const std::vector<HeadEyeSample>& samples, const Transform& X,
                                        const Transform& Y, bool base_frame) {
   std::vector<Residual6> out;
@@ -133,11 +144,7 @@ std::vector<Residual6> CameraResiduals(const std::vector<HeadEyeSample>& samples
       out.push_back(r);
       continue;
     }
-    const Transform pred = X.inverse() * s.T_base_head.inverse() * Y;
-    Residual6 r;
-    r.rot = AxisAngleFromRotation(s.T_cam_pattern.rotation().transpose() * pred.rotation());
-    r.t = pred.translation() - s.T_cam_pattern.translation();
-    out.push_back(r);
+    out.push_back(PatternInCameraResidual(s.T_base_head, s.T_cam_pattern, X, Y));
   }
   return out;
 }
@@ -198,10 +205,9 @@ HeadEyeResult SolveRefined(const std::vector<HeadEyeSample>& samples, const Head
   std::vector<Matrix6d> Q_robot(use_robot_cov ? n : 0, Matrix6d::Zero());
   auto update_robot_cofactors = [&] {
     auto raw = [&](const Transform& T_base_head, const Transform& T_cam_pattern) {
-      const Transform pred = X.inverse() * T_base_head.inverse() * Y;
+      const Residual6 r6 = PatternInCameraResidual(T_base_head, T_cam_pattern, X, Y);
       Vector6d r;
-      r << AxisAngleFromRotation(T_cam_pattern.rotation().transpose() * pred.rotation()),
-          pred.translation() - T_cam_pattern.translation();
+      r << r6.rot, r6.t;
       return r;
     };
     for (int i = 0; i < n && use_robot_cov; ++i) {
