@@ -159,12 +159,12 @@ Transform SimBackend::T_world_hand(int arm) const {
   return T_world_base() * scenario_.robot.arms[arm].Forward(arm_q_[arm]);
 }
 
-Transform SimBackend::T_world_head() const {
+Transform SimBackend::T_world_neck_root() const {
   const RobotSpec& r = scenario_.robot;
-  const Transform T_base_neck_root =
-      r.head_carrier.dof() > 0 ? r.head_carrier.Forward(carrier_q_) : Transform::Identity();
-  return T_world_base() * T_base_neck_root * r.neck.Forward(neck_q_);
+  return r.head_carrier.dof() > 0 ? T_world_base() * r.head_carrier.Forward(carrier_q_) : T_world_base();
 }
+
+Transform SimBackend::T_world_head() const { return T_world_neck_root() * scenario_.robot.neck.Forward(neck_q_); }
 
 Transform SimBackend::T_world_camera(const std::string& camera) const {
   const RobotSpec& r = scenario_.robot;
@@ -513,9 +513,7 @@ std::optional<GroundTruth> SimBackend::Truth() const {
   const ValveSpec& v = scenario_.world.valve;
   const Transform T_wb = T_world_base();
   t.T_world["base"] = T_wb;
-  const Transform T_base_neck_root =
-      r.head_carrier.dof() > 0 ? r.head_carrier.Forward(carrier_q_) : Transform::Identity();
-  t.T_world["neck"] = T_wb * T_base_neck_root * r.neck.T_mount();
+  t.T_world["neck"] = T_world_neck_root() * r.neck.T_mount();
   t.T_world["head"] = T_world_head();
   for (const char* cam : {"head_left", "head_right", "wrist_left", "wrist_right"})
     t.T_world[cam] = T_world_camera(cam);

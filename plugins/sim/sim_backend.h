@@ -55,7 +55,8 @@ class SimBackend final : public RobotBackend {
 
   // True frames (world).
   Transform T_world_base() const;
-  Transform T_world_head() const;  // through the head carrier, when there is one
+  Transform T_world_neck_root() const;  // the base, or the head carrier's tool when there is one
+  Transform T_world_head() const;
   Transform T_world_camera(const std::string& camera) const;
   Transform T_world_hand(int arm) const;
   Transform T_world_wheel() const;
