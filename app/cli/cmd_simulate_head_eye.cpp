@@ -386,10 +386,7 @@ Observation DriveCarrier(RobotBackend& backend, const DhChain& carrier, const Ei
                          double tol_rad, int arm_dof) {
   const int max_cycles = static_cast<int>(60.0 / dt_s);
   for (int i = 0; i < max_cycles; ++i) {
-    const Observation o = backend.Observe();
-    if (o.carrier_q.size() != target.size())
-      throw Error(ExitCode::kConfig, "the backend reports " + std::to_string(o.carrier_q.size()) +
-                                         " head carrier joints; the scenario declares " + std::to_string(target.size()));
+    const Observation o = backend.Observe();  // its carrier joint count is checked before the first pose
     const Eigen::VectorXd err = target - o.carrier_q;
     const bool there = err.cwiseAbs().maxCoeff() <= tol_rad;
     if (there && o.carrier_q_dot.isZero()) return o;
