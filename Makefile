@@ -12,7 +12,12 @@ PACKAGES    := cmake g++ ninja-build ccache pkg-config \
                libopencv-dev libeigen3-dev libceres-dev libyaml-cpp-dev \
                libgtest-dev libgmock-dev libbenchmark-dev \
                nlohmann-json3-dev libcli11-dev \
-               xvfb xauth opencv-doc
+               xvfb xauth opencv-doc \
+               liburdfdom-dev liborocos-kdl-dev \
+               libmujoco-dev libgl-dev libqhull-dev \
+               cyclonedds-dev cyclonedds-tools \
+               slurm-wlm munge \
+               clang libfuzzer-14-dev libclang-rt-14-dev
 XVFB        := xvfb-run -a -s "-screen 0 1280x1024x24"
 
 .PHONY: run test deps configure build benchmarks clean

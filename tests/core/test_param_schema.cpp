@@ -47,7 +47,7 @@ TEST(ParamSchema, ReportsEveryProblemAtOnce) {
     ASSERT_EQ(e.problems().size(), 4u) << e.what();
     EXPECT_THAT(e.what(), HasSubstr("'gain' must be a number, found string"));
     EXPECT_THAT(e.what(), HasSubstr("choose one of: red, green"));
-    EXPECT_THAT(e.what(), HasSubstr("'retries' must be a integer"));
+    EXPECT_THAT(e.what(), HasSubstr("'retries' must be an integer"));
     EXPECT_THAT(e.what(), HasSubstr("missing required parameter 'camera'"));
   }
 }

@@ -1,6 +1,8 @@
 #include "vgrasp/plugin/param_schema.h"
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 
 namespace vgrasp {
 
@@ -16,6 +18,36 @@ std::string ParamTypeName(ParamType t) {
     case ParamType::kAny: return "any";
   }
   return "?";
+}
+
+Range Range::Within(double lo, double hi) const {
+  Range r = *this;
+  if (lo > r.min || (lo == r.min && !r.min_open)) { r.min = std::max(r.min, lo); }
+  if (hi < r.max || (hi == r.max && !r.max_open)) { r.max = std::min(r.max, hi); }
+  return r;
+}
+
+bool Range::Contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (min_open ? !(v > min) : !(v >= min)) return false;
+  if (max_open ? !(v < max) : !(v <= max)) return false;
+  return true;
+}
+
+bool Range::IsAny() const { return std::isinf(min) && std::isinf(max); }
+
+static std::string Num(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+std::string Range::Describe() const {
+  const bool lo = std::isfinite(min), hi = std::isfinite(max);
+  if (lo && hi) return std::string("in ") + (min_open ? "(" : "[") + Num(min) + ", " + Num(max) + (max_open ? ")" : "]");
+  if (lo) return std::string(min_open ? "> " : ">= ") + Num(min);
+  if (hi) return std::string(max_open ? "< " : "<= ") + Num(max);
+  return "";
 }
 
 ParamSchema& ParamSchema::Add(ParamSpec spec) {
@@ -80,6 +112,30 @@ static bool Matches(const Value& v, ParamType t) {
   return false;
 }
 
+// Finite, inside the range, the right list length; "" when fine.
+static std::string CheckNumbers(const Value& v, const ParamSpec& spec) {
+  const std::string range = spec.range.Describe();
+  auto check = [&](double d, std::string what) -> std::string {
+    if (!what.empty()) what += " ";
+    if (!std::isfinite(d)) return what + "must be a finite number, found " + Num(d);
+    if (!spec.range.Contains(d)) return what + "must be " + range + ", found " + Num(d);
+    return "";
+  };
+  switch (spec.type) {
+    case ParamType::kNumber: return check(v.AsDoubleAllowNonFinite(), "");
+    case ParamType::kInteger: return check(static_cast<double>(v.AsInt()), "");
+    case ParamType::kNumberList: {
+      if (spec.list_size >= 0 && static_cast<int>(v.size()) != spec.list_size)
+        return "must have " + std::to_string(spec.list_size) + " numbers, found " + std::to_string(v.size());
+      for (size_t i = 0; i < v.size(); ++i)
+        if (std::string bad = check(v[i].AsDoubleAllowNonFinite(), "element " + std::to_string(i)); !bad.empty())
+          return bad;
+      return "";
+    }
+    default: return "";
+  }
+}
+
 Value ParamSchema::Validate(const Value& params, const std::string& context) const {
   ProblemList problems;
   auto where = [&](const Value& v, const std::string& key) {
@@ -107,7 +163,7 @@ Value ParamSchema::Validate(const Value& params, const std::string& context) con
         continue;
       }
       if (!Matches(v, spec->type)) {
-        problems.Add(context + ": parameter '" + key + "' must be a " + ParamTypeName(spec->type) +
+        problems.Add(context + ": parameter '" + key + "' must be " + (spec->type == ParamType::kInteger ? "an " : "a ") + ParamTypeName(spec->type) +
                          ", found " + Value::TypeName(v.type()),
                      where(v, key));
         continue;
@@ -119,6 +175,10 @@ Value ParamSchema::Validate(const Value& params, const std::string& context) con
         problems.Add(context + ": parameter '" + key + "' is '" + v.AsString() +
                          "'; choose one of: " + options,
                      where(v, key));
+        continue;
+      }
+      if (const std::string bad = CheckNumbers(v, *spec); !bad.empty()) {
+        problems.Add(context + ": parameter '" + key + "' " + bad, where(v, key));
         continue;
       }
       out.Set(key, v);
@@ -146,6 +206,8 @@ Value ParamSchema::ToValue() const {
     p.Set("default", s.default_value);
     p.Set("required", s.required);
     p.Set("doc", s.doc);
+    if (!s.range.IsAny()) p.Set("range", s.range.Describe());
+    if (s.list_size >= 0) p.Set("size", s.list_size);
     if (!s.choices.empty()) {
       Value c = Value::List();
       for (const auto& ch : s.choices) c.Append(Value(ch));

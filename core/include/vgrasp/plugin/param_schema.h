@@ -9,12 +9,34 @@
 //    .NumberList("size_mm", {100, 100}, "rectangle width, height (mm)");
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "vgrasp/io/value.h"
 
 namespace vgrasp {
+
+// The valid values of a number (or of each number of a list): an interval with
+// open or closed ends. Every number must also be finite.
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_open = false, max_open = false;
+
+  static Range Any() { return {}; }
+  static Range Positive() { return {0, kInf, true, false}; }      // > 0
+  static Range NonNegative() { return {0, kInf, false, false}; }  // >= 0
+  static Range AtLeast(double a) { return {a, kInf, false, false}; }
+  static Range Above(double a) { return {a, kInf, true, false}; }
+  static Range Between(double a, double b) { return {a, b, false, false}; }  // [a, b]
+  static Range Fraction() { return {0, 1, true, false}; }          // (0, 1]
+  Range Within(double lo, double hi) const;  // intersected with [lo, hi]
+  bool Contains(double v) const;             // finite and inside
+  bool IsAny() const;
+  std::string Describe() const;              // "> 0", "in [0, 1]", ""
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+};
 
 enum class ParamType { kNumber, kInteger, kBool, kString, kNumberList, kStringList, kMap, kAny };
 std::string ParamTypeName(ParamType t);
@@ -26,6 +48,8 @@ struct ParamSpec {
   bool required = false;
   std::string doc;
   std::vector<std::string> choices;  // for strings: allowed values (empty: any)
+  Range range;         // numbers, integers, number lists (each element)
+  int list_size = -1;  // number lists: required length (-1: any)
 };
 
 class ParamSchema {
@@ -46,8 +70,8 @@ class ParamSchema {
   const ParamSpec* Find(const std::string& name) const;
 
   // Returns params with defaults filled in. Throws Error(kConfig) listing every
-  // problem: unknown keys (naming the valid ones), wrong types, bad choices,
-  // missing required keys. `context` prefixes messages, e.g. "pose_estimator/ippe".
+  // problem: unknown keys (naming the valid ones), wrong types, non-finite or
+  // out-of-range numbers, lists of the wrong length, bad choices, missing required keys. `context` prefixes messages, e.g. "pose_estimator/ippe".
   Value Validate(const Value& params, const std::string& context) const;
 
   Value ToValue() const;  // for `vgrasp plugins --json`
