@@ -89,8 +89,8 @@ TEST(Options, EveryKindOfBadValueNamesTheKey) {
   EXPECT_THAT(ErrorOf("gain: -1\n"), HasSubstr("'gain' must be > 0, found -1"));
   EXPECT_THAT(ErrorOf("gain: fast\n"), HasSubstr("'gain' must be a number"));
   EXPECT_THAT(ErrorOf("gian: 1\n"), HasSubstr("unknown parameter 'gian'"));
-  EXPECT_THAT(ErrorOf("settle_cycles: 0\n"), HasSubstr("'settle_cycles' must be >= 1"));
-  EXPECT_THAT(ErrorOf("settle_cycles: 4294967297\n"), HasSubstr("'settle_cycles' must be in [1, 2147483647]"));
+  EXPECT_THAT(ErrorOf("settle_cycles: 0\n"), HasSubstr("'settle_cycles' must be in [1, 2147483647], found 0"));
+  EXPECT_THAT(ErrorOf("settle_cycles: 4294967297\n"), HasSubstr("'settle_cycles' must be in [1, 2147483647], found 4294967297"));
   EXPECT_THAT(ErrorOf("settle_cycles: 1.5\n"), HasSubstr("'settle_cycles' must be an integer"));
   EXPECT_THAT(ErrorOf("color: blue\n"), HasSubstr("choose one of: red, green"));
   EXPECT_THAT(ErrorOf("size_mm: [1]\n"), HasSubstr("'size_mm' must have 2 numbers, found 1"));

@@ -38,6 +38,7 @@ bool Range::IsAny() const { return std::isinf(min) && std::isinf(max); }
 
 static std::string Num(double v) {
   std::ostringstream o;
+  o.precision(15);
   o << v;
   return o.str();
 }
