@@ -32,6 +32,7 @@ void LoadPlugins(const Context& ctx) {
   for (const auto& p : ctx.plugin_paths) registry.AddSearchPath(p);
   registry.AddDefaultSearchPaths();
   registry.Load();
+  for (const std::string& w : registry.warnings()) std::cerr << "warning: " << w << "\n";
 }
 
 void PrintJson(const Value& v) {

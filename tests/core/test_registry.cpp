@@ -103,25 +103,88 @@ TEST(Registry, LibraryThatFailsToLoadGivesDlerror) {
   EXPECT_THAT(msg, HasSubstr("undefined symbol: vgrasp_fixture_symbol_that_does_not_exist"));
 }
 
-TEST(Registry, CorruptFileGivesDlerror) {
-  testing::TempDir dir;
-  std::ofstream(dir / "garbage.so") << std::string(4096, 'x');  // long enough to reach the header check
-  const std::string msg = LoadError({dir.path().string()});
-  EXPECT_THAT(msg, HasSubstr("garbage.so"));
-  EXPECT_THAT(msg, HasSubstr("cannot load plugin library"));
-  EXPECT_THAT(msg, HasSubstr("invalid ELF header"));
+// A stray file that is not a plugin must not stop every command (issue 14): it is
+// skipped with a warning, and never dlopen'ed (its constructors never run).
+std::vector<std::string> LoadWarnings(const std::string& dir) {
+  Registry reg;
+  reg.AddSearchPath(dir);
+  EXPECT_NO_THROW(reg.Load());
+  EXPECT_TRUE(reg.plugins().empty());
+  return reg.warnings();
 }
 
-TEST(Registry, LibraryWithoutEntryPointIsNamed) {
-  const std::string msg = LoadError({Fixture("no_entry")});
-  EXPECT_THAT(msg, HasSubstr("fixture_no_entry.so"));
-  EXPECT_THAT(msg, HasSubstr("not a vgrasp plugin: no 'vgrasp_plugin_entry' symbol"));
+TEST(Registry, CorruptFileIsSkippedWithAWarning) {
+  testing::TempDir dir;
+  std::ofstream(dir / "garbage.so") << std::string(4096, 'x');
+  const auto w = LoadWarnings(dir.path().string());
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_THAT(w[0], HasSubstr("garbage.so"));
+  EXPECT_THAT(w[0], HasSubstr("not a vgrasp plugin (not an ELF file)"));
+}
+
+TEST(Registry, TruncatedElfIsSkippedWithoutReadingPastItsEnd) {
+  testing::TempDir dir;
+  std::ifstream in(Fixture("good") + "/fixture_good.so", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  for (size_t cut : {size_t{20}, size_t{64}, size_t{200}, bytes.size() / 2}) {
+    std::ofstream(dir / ("cut" + std::to_string(cut) + ".so"), std::ios::binary) << bytes.substr(0, cut);
+  }
+  const auto w = LoadWarnings(dir.path().string());
+  EXPECT_EQ(w.size(), 4u);
+}
+
+TEST(Registry, LibraryWithoutEntryPointIsSkippedWithAWarning) {
+  const auto w = LoadWarnings(Fixture("no_entry"));
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_THAT(w[0], HasSubstr("fixture_no_entry.so"));
+  EXPECT_THAT(w[0], HasSubstr("not a vgrasp plugin (no 'vgrasp_plugin_entry' symbol)"));
+}
+
+TEST(Registry, LibFilesAreNotPlugins) {
+  testing::TempDir dir;
+  std::filesystem::copy_file(Fixture("good") + "/fixture_good.so", dir / "libfixture_good.so");
+  const auto w = LoadWarnings(dir.path().string());
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_THAT(w[0], HasSubstr("not named like a vgrasp plugin"));
+  EXPECT_TRUE(IsPluginFileName("stages.so"));
+  EXPECT_FALSE(IsPluginFileName("libstages.so"));
+  EXPECT_FALSE(IsPluginFileName(".so"));
+  EXPECT_FALSE(IsPluginFileName("stages.so.1"));
+}
+
+TEST(Registry, WorldWritablePluginsAndFoldersAreRefused) {
+  testing::TempDir dir;
+  const auto plugin = dir / "fixture_good.so";
+  std::filesystem::copy_file(Fixture("good") + "/fixture_good.so", plugin);
+  std::filesystem::permissions(plugin, std::filesystem::perms::others_write,
+                               std::filesystem::perm_options::add);
+  std::string msg = LoadError({dir.path().string()});
+  EXPECT_THAT(msg, HasSubstr("fixture_good.so"));
+  EXPECT_THAT(msg, HasSubstr("writable by every user"));
+  std::filesystem::permissions(plugin, std::filesystem::perms::others_write,
+                               std::filesystem::perm_options::remove);
+  std::filesystem::permissions(dir.path(), std::filesystem::perms::others_write,
+                               std::filesystem::perm_options::add);
+  msg = LoadError({dir.path().string()});
+  EXPECT_THAT(msg, HasSubstr("plugin folder is writable by every user"));
+}
+
+TEST(Registry, RelativeFoldersInTheEnvironmentAreIgnored) {
+  ::setenv("VGRASP_PLUGIN_PATH", (".:" + Fixture("good")).c_str(), 1);
+  Registry reg;
+  reg.AddDefaultSearchPaths();
+  ::unsetenv("VGRASP_PLUGIN_PATH");
+  const auto& paths = reg.search_paths();
+  EXPECT_EQ(std::count(paths.begin(), paths.end(), "."), 0);
+  EXPECT_EQ(std::count(paths.begin(), paths.end(), Fixture("good")), 1);
+  ASSERT_FALSE(reg.warnings().empty());
+  EXPECT_THAT(reg.warnings()[0], HasSubstr("ignoring the relative folder '.'"));
 }
 
 TEST(Registry, ProblemsFromSeveralFilesAreReportedTogether) {
   Registry reg;
   reg.AddSearchPath(Fixture("abi"));
-  reg.AddSearchPath(Fixture("no_entry"));
+  reg.AddSearchPath(Fixture("missing_symbol"));
   try {
     reg.Load();
     FAIL();

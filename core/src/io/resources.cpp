@@ -27,8 +27,17 @@ std::vector<std::string> EmbeddedResourceNames() {
   return names;
 }
 
+bool IsExplicitPath(const std::string& spec) {
+  return !spec.empty() && (spec[0] == '/' || spec.rfind("./", 0) == 0 || spec.rfind("../", 0) == 0);
+}
+
 Value LoadDocument(const std::string& spec, const std::string& folder) {
   std::error_code ec;
+  // The exact name of an embedded resource means that resource, whatever lies in
+  // the current folder: a stray rigs/chapter2007.yaml must not silently change a
+  // run. A file of the same name is reached by writing it as a path (./rigs/...).
+  if (!IsExplicitPath(spec))
+    if (auto text = EmbeddedResource(spec)) return ParseYaml(*text, "<embedded>/" + spec);
   if (std::filesystem::is_regular_file(spec, ec)) return LoadYamlFile(spec);
   std::vector<std::string> candidates = {spec};
   if (!folder.empty()) {

@@ -13,10 +13,16 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "vgrasp/math/rotation.h"
 
 namespace vgrasp {
 namespace {
+
+// Thrown inside the number parser; turned into an Error with the node's place.
+struct NumberOutOfRange {};
 
 bool ParseNumber(const std::string& s, Value* out) {
   if (s.empty()) return false;
@@ -36,10 +42,48 @@ bool ParseNumber(const std::string& s, Value* out) {
   errno = 0;
   const double d = std::strtod(begin, &end);
   if (*end == '\0' && errno == 0) return *out = Value(d), true;
+  // Overflow (1e400) is a number nobody meant, not a string; underflow reads as
+  // the nearest double (0 or a denormal), as in every YAML reader.
+  if (*end == '\0' && errno == ERANGE) {
+    if (std::isinf(d)) throw NumberOutOfRange{};
+    return *out = Value(d), true;
+  }
   return false;
 }
 
-Value FromYaml(const YAML::Node& node, const std::string& file, const std::string& key) {
+// Budgets that bound the work of reading any document, so a small hostile file
+// cannot exhaust the stack (deep nesting) or memory (nested aliases: "billion
+// laughs"). Real vgrasp documents are far below them (the largest, a recording
+// line or a head-eye dataset, holds a few thousand nodes, nesting < 12).
+struct ReadBudget {
+  int depth = 0;
+  int64_t nodes = 0;
+  std::string file;
+};
+
+void Spend(ReadBudget& b, int line, int column, const std::string& key) {
+  if (++b.nodes > kMaxDocumentNodes)
+    throw Error(ExitCode::kBadInput,
+                "document too large: more than " + std::to_string(kMaxDocumentNodes) +
+                    " values (after expanding aliases)",
+                {b.file, line, column, key});
+  if (b.depth > kMaxDocumentDepth)
+    throw Error(ExitCode::kBadInput,
+                "document nested too deeply: more than " + std::to_string(kMaxDocumentDepth) +
+                    " levels",
+                {b.file, line, column, key});
+}
+
+Value FromYaml(const YAML::Node& node, const std::string& file, const std::string& key,
+               ReadBudget& budget) {
+  const YAML::Mark mark = node.Mark();
+  const int line = mark.is_null() ? -1 : mark.line + 1, column = mark.is_null() ? -1 : mark.column + 1;
+  Spend(budget, line, column, key);
+  struct Nest {
+    int& d;
+    explicit Nest(int& depth) : d(depth) { ++d; }
+    ~Nest() { --d; }
+  } nest(budget.depth);
   Value v;
   switch (node.Type()) {
     case YAML::NodeType::Undefined:
@@ -55,15 +99,22 @@ Value FromYaml(const YAML::Node& node, const std::string& file, const std::strin
         v = Value(false);
       } else if (s == "~" || s == "null" || s == "Null" || s == "NULL") {
         v = Value();
-      } else if (!ParseNumber(s, &v)) {
-        v = Value(s);
+      } else {
+        bool number = false;
+        try {
+          number = ParseNumber(s, &v);
+        } catch (const NumberOutOfRange&) {
+          throw Error(ExitCode::kConfig, "number out of the range of a double: " + s,
+                      {file, line, column, key});
+        }
+        if (!number) v = Value(s);
       }
       break;
     }
     case YAML::NodeType::Sequence: {
       v = Value::List();
       size_t i = 0;
-      for (const auto& item : node) v.Append(FromYaml(item, file, key + "[" + std::to_string(i++) + "]"));
+      for (const auto& item : node) v.Append(FromYaml(item, file, key + "[" + std::to_string(i++) + "]", budget));
       break;
     }
     case YAML::NodeType::Map: {
@@ -75,13 +126,12 @@ Value FromYaml(const YAML::Node& node, const std::string& file, const std::strin
           throw Error(ExitCode::kConfig, "duplicate key",
                       {file, kv.first.Mark().line + 1, kv.first.Mark().column + 1, child_key});
         }
-        v.Set(k, FromYaml(kv.second, file, child_key));
+        v.Set(k, FromYaml(kv.second, file, child_key, budget));
       }
       break;
     }
   }
-  const YAML::Mark m = node.Mark();
-  v.SetWhere({file, m.is_null() ? -1 : m.line + 1, m.is_null() ? -1 : m.column + 1, key});
+  v.SetWhere({file, line, column, key});
   return v;
 }
 
@@ -101,7 +151,13 @@ std::string FormatDouble(double d) {
 
 bool LooksLikeNonString(const std::string& s) {
   Value tmp;
-  return s.empty() || ParseNumber(s, &tmp) || s == "true" || s == "false" || s == "~" ||
+  bool number = false;
+  try {
+    number = ParseNumber(s, &tmp);
+  } catch (const NumberOutOfRange&) {
+    number = true;
+  }
+  return s.empty() || number || s == "true" || s == "false" || s == "~" ||
          s == "null" || s == "True" || s == "False" || s == "Null";
 }
 
@@ -145,7 +201,7 @@ void Emit(YAML::Emitter& out, const Value& v) {
   }
 }
 
-Value FromJson(const nlohmann::json& j) {
+Value FromJson(const nlohmann::json& j) {  // depth already bounded by the parser callback
   switch (j.type()) {
     case nlohmann::json::value_t::null: return Value();
     case nlohmann::json::value_t::boolean: return Value(j.get<bool>());
@@ -197,7 +253,9 @@ nlohmann::ordered_json ToJsonObject(const Value& v) {
 Value ParseYaml(const std::string& text, const std::string& source_name) {
   try {
     YAML::Node root = YAML::Load(text);
-    return FromYaml(root, source_name, "");
+    ReadBudget budget;
+    budget.file = source_name;
+    return FromYaml(root, source_name, "", budget);
   } catch (const YAML::Exception& e) {
     throw Error(ExitCode::kConfig, "YAML syntax error: " + e.msg,
                 {source_name, e.mark.is_null() ? -1 : e.mark.line + 1,
@@ -225,30 +283,83 @@ std::string ToYaml(const Value& v) {
 
 void SaveTextFile(const std::string& path, const std::string& text, bool overwrite) {
   namespace fs = std::filesystem;
-  if (!overwrite && fs::exists(path)) {
-    throw Error(ExitCode::kOutputExists, "file exists; pass --force to overwrite it", {path});
-  }
-  const fs::path parent = fs::path(path).parent_path();
   std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw Error(ExitCode::kBadInput, "is a folder; give a file name to write", {path});
+  if (!overwrite && fs::exists(fs::symlink_status(path, ec)))
+    throw Error(ExitCode::kOutputExists, "file exists; pass --force to overwrite it", {path});
+  const fs::path parent = fs::path(path).parent_path();
   if (!parent.empty()) fs::create_directories(parent, ec);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(ExitCode::kBadInput, std::string("cannot write: ") + std::strerror(errno), {path});
-    out << text;
-    if (!out) throw Error(ExitCode::kBadInput, "write failed", {path});
+  // A fresh, uniquely named temporary in the target folder (mkstemp creates it
+  // with O_EXCL, so a planted file or symlink is never followed), flushed to
+  // disk, then renamed over the target: a reader sees the old or the new file,
+  // never half of one, and nothing is left behind on failure.
+  std::string tmpl = ((parent.empty() ? fs::path(".") : parent) /
+                      ("." + fs::path(path).filename().string() + ".XXXXXX"))
+                         .string();
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0)
+    throw Error(ExitCode::kBadInput, std::string("cannot write: ") + std::strerror(errno), {path});
+  auto fail = [&](const std::string& what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmpl.c_str());
+    throw Error(ExitCode::kBadInput, what + ": " + std::strerror(err), {path});
+  };
+  for (size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("write failed");
+    }
+    done += static_cast<size_t>(n);
   }
-  fs::rename(tmp, path, ec);
-  if (ec) throw Error(ExitCode::kBadInput, "cannot replace file: " + ec.message(), {path});
+  if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0) fail("write failed");
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmpl.c_str());
+    throw Error(ExitCode::kBadInput, std::string("write failed: ") + std::strerror(err), {path});
+  }
+  if (::rename(tmpl.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmpl.c_str());
+    throw Error(ExitCode::kBadInput, std::string("cannot replace file: ") + std::strerror(err), {path});
+  }
 }
 
 Value ParseJson(const std::string& text, const std::string& source_name) {
+  // The callback sees every value as it is parsed: the depth and size budgets
+  // stop a hostile file before the tree (or our recursive conversion) is built.
+  int64_t nodes = 0;
+  bool too_deep = false, too_large = false;
+  const nlohmann::json::parser_callback_t budget = [&](int depth, nlohmann::json::parse_event_t event,
+                                                       nlohmann::json&) {
+    if (event == nlohmann::json::parse_event_t::value || event == nlohmann::json::parse_event_t::object_start ||
+        event == nlohmann::json::parse_event_t::array_start) {
+      if (depth > kMaxDocumentDepth) too_deep = true;
+      if (++nodes > kMaxDocumentNodes) too_large = true;
+      if (too_deep || too_large) throw std::length_error("budget");
+    }
+    return true;
+  };
   try {
-    Value v = FromJson(nlohmann::json::parse(text));
+    Value v = FromJson(nlohmann::json::parse(text, budget));
     v.SetSourceRecursive(source_name);
     return v;
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(ExitCode::kBadInput, std::string("JSON syntax error: ") + e.what(), {source_name});
+  } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range: number overflow
+    throw Error(ExitCode::kBadInput, std::string("JSON value error: ") + e.what(), {source_name});
+  } catch (const std::length_error&) {
+    if (too_deep)
+      throw Error(ExitCode::kBadInput,
+                  "document nested too deeply: more than " + std::to_string(kMaxDocumentDepth) + " levels",
+                  {source_name});
+    if (too_large)
+      throw Error(ExitCode::kBadInput,
+                  "document too large: more than " + std::to_string(kMaxDocumentNodes) + " values",
+                  {source_name});
+    throw;
   }
 }
 

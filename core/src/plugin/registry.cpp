@@ -1,6 +1,7 @@
 #include "vgrasp/plugin/registry.h"
 
 #include <dlfcn.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,6 +10,8 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+
+#include "elf_symbols.h"
 
 namespace fs = std::filesystem;
 
@@ -26,6 +29,7 @@ struct Registry::Impl {
   };
   std::map<std::pair<std::string, std::string>, Entry> components;
   std::vector<std::string> loaded_files;  // canonical paths
+  std::vector<std::string> warnings;
 };
 
 Registry::Registry() : impl_(std::make_unique<Impl>()) {}
@@ -67,7 +71,13 @@ void Registry::AddDefaultSearchPaths() {
     size_t start = 0;
     while (start <= paths.size()) {
       const size_t end = std::min(paths.find(':', start), paths.size());
-      if (end > start) AddSearchPath(paths.substr(start, end - start));
+      const std::string dir = paths.substr(start, end - start);
+      // An environment variable is ambient: a relative entry ("." or "") would
+      // load code from whatever folder the user happens to be in.
+      if (!dir.empty() && fs::path(dir).is_absolute()) AddSearchPath(dir);
+      else if (end > start)
+        impl_->warnings.push_back("VGRASP_PLUGIN_PATH: ignoring the relative folder '" + dir +
+                                  "' (give plugin folders as absolute paths)");
       start = end + 1;
     }
   }
@@ -75,6 +85,8 @@ void Registry::AddDefaultSearchPaths() {
 }
 
 const std::vector<std::string>& Registry::search_paths() const { return impl_->search_paths; }
+
+const std::vector<std::string>& Registry::warnings() const { return impl_->warnings; }
 
 namespace {
 
@@ -109,7 +121,20 @@ const VgraspPluginDescriptor* OpenPlugin(const std::string& path, ProblemList& p
   return d;
 }
 
+// Code that anyone on the machine may replace must not run in a robot's process.
+bool WorldWritable(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && (st.st_mode & S_IWOTH) != 0;
+}
+
 }  // namespace
+
+bool IsPluginFileName(const std::string& file_name) {
+  // vgrasp_add_plugin() names a plugin <name>.so, without the "lib" prefix that
+  // every ordinary shared library has.
+  return file_name.size() > 3 && file_name.compare(file_name.size() - 3, 3, ".so") == 0 &&
+         file_name.rfind("lib", 0) != 0 && file_name[0] != '.';
+}
 
 void Registry::LoadFile(const std::string& path) {
   ProblemList problems;
@@ -159,11 +184,40 @@ void Registry::Load() {
   for (const std::string& dir : impl_->search_paths) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) continue;
+    if (WorldWritable(dir)) {
+      problems.Add("plugin folder is writable by every user; refusing to load plugins from it "
+                   "(chmod o-w)", {dir});
+      continue;
+    }
     std::vector<std::string> files;
-    for (const auto& entry : fs::directory_iterator(dir, ec))
-      if (entry.path().extension() == ".so") files.push_back(entry.path().string());
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      if (entry.path().extension() != ".so") continue;
+      if (!IsPluginFileName(entry.path().filename().string())) {
+        impl_->warnings.push_back(entry.path().string() +
+                                  ": skipped: not named like a vgrasp plugin (<name>.so, no 'lib' prefix)");
+        continue;
+      }
+      files.push_back(entry.path().string());
+    }
     std::sort(files.begin(), files.end());  // deterministic duplicate reports
     for (const auto& file : files) {
+      if (WorldWritable(file)) {
+        problems.Add("plugin file is writable by every user; refusing to load it (chmod o-w)", {file});
+        continue;
+      }
+      // Look before loading: dlopen runs a library's constructors, so a stray
+      // library that is not a plugin is skipped without ever being opened.
+      std::string why;
+      const internal::ElfSymbolCheck elf =
+          internal::ElfExportsSymbol(file, VGRASP_PLUGIN_ENTRY_SYMBOL, &why);
+      if (elf != internal::ElfSymbolCheck::kExported) {
+        impl_->warnings.push_back(file + ": skipped: not a vgrasp plugin (" +
+                                  (elf == internal::ElfSymbolCheck::kNotElf
+                                       ? why
+                                       : std::string("no '") + VGRASP_PLUGIN_ENTRY_SYMBOL + "' symbol") +
+                                  ")");
+        continue;
+      }
       try {
         LoadFile(file);
       } catch (const Error& e) {

@@ -16,9 +16,12 @@ namespace vgrasp {
 std::optional<std::string> EmbeddedResource(const std::string& relative_path);
 std::vector<std::string> EmbeddedResourceNames();
 
-// Loads `spec` as a YAML file if it exists; otherwise as an embedded resource,
-// trying `spec`, `<folder>/<spec>` and `<folder>/<spec>.yaml`. Errors list the
-// embedded names of that folder.
+// Loads `spec`: the embedded resource of exactly that name if there is one
+// (unless `spec` is written as a path: absolute, ./ or ../), else the YAML file
+// `spec`, else the embedded `<folder>/<spec>` or `<folder>/<spec>.yaml`. Errors
+// list the embedded names of that folder.
 Value LoadDocument(const std::string& spec, const std::string& folder = "");
+// Absolute, or starting with ./ or ../: always a file, never an embedded name.
+bool IsExplicitPath(const std::string& spec);
 
 }  // namespace vgrasp

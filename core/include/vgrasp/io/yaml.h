@@ -8,12 +8,19 @@
 //   Transform T_right_left = vgrasp::ReadTransform(rig.At("T_right_left"));
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "vgrasp/io/value.h"
 #include "vgrasp/math/rigid_transform.h"
 
 namespace vgrasp {
+
+// Bounds on any document read (YAML, JSON): nesting depth and number of values
+// (YAML aliases counted as expanded). Beyond them: Error(kBadInput) naming the file
+// and line. They stop hostile files; real documents stay far below.
+inline constexpr int kMaxDocumentDepth = 128;
+inline constexpr int64_t kMaxDocumentNodes = 4'000'000;
 
 // Throws Error(kBadInput) if the file cannot be read, Error(kConfig) on syntax
 // errors (with line and column).

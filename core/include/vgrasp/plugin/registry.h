@@ -47,9 +47,16 @@ class Registry {
   void AddDefaultSearchPaths();
   const std::vector<std::string>& search_paths() const;
 
-  // Loads every *.so in the search paths (once). Throws Error(kPlugin) listing all
-  // problems. A missing folder is not a problem; an unreadable library is.
+  // Loads every plugin in the search paths (once). Throws Error(kPlugin) listing all
+  // problems. A missing folder is not a problem; an unreadable library is, and so
+  // is a plugin file or folder that every user may write (refused). A file not
+  // named like a plugin (<name>.so, no "lib" prefix) or without the entry symbol
+  // (read from its ELF symbol table, before dlopen runs any of its code) is
+  // skipped with a warning. Relative folders in $VGRASP_PLUGIN_PATH are ignored
+  // with a warning (never the current folder by accident).
   void Load();
+  // What was skipped or ignored, one line each (the CLI prints them on stderr).
+  const std::vector<std::string>& warnings() const;
   // Load one library file explicitly (also used by tests).
   void LoadFile(const std::string& path);
 
@@ -78,6 +85,9 @@ class Registry {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Whether a file name follows the plugin naming rule: <name>.so, no "lib" prefix.
+bool IsPluginFileName(const std::string& file_name);
 
 // Folder holding this process's executable (for locating plugins and resources).
 std::string ExecutableDir();
