@@ -20,3 +20,9 @@ if(TARGET bench_render)
     add_dependencies(bench_render camera_models)
   endif()
 endif()
+
+# Byte-identity of the default scenario's renders (hashes in data/render_golden.txt).
+vgrasp_add_test(sim_render_golden SOURCES test_render_golden.cpp LINK vgrasp_sim)
+if(TARGET camera_models)
+  add_dependencies(sim_render_golden camera_models)
+endif()
