@@ -1,123 +1,48 @@
 // vgrasp::sim::Renderer — CPU ray casting through a camera model.
 //
-// For each output pixel the ray is the camera model's own Unproject of that
-// (real, distorted) pixel, so every model's distortion is reproduced exactly:
-// for radial2 that is the closed-form eq. 5 ideal pixel. Rays are computed once
-// per camera into a RayTable (pixel centres plus N anti-aliasing sub-samples
-// per pixel, and the bounds of 16x16-pixel tiles in normalised coordinates);
-// the sub-sample rays are bilinear in the tile's exact centre rays (error
-// <= 1.5e-3 px even for the tests' strong lenses, see RayTable::ComputeSamples).
-// A frame is then: per tile, the primitives whose projected footprint (convex
-// hull of a conservative solid, clipped at the near plane) can meet its rays;
-// a visibility pass (nearest hit per pixel centre); Lambertian shading; pixels
+// Rays come from a RayTable (render/ray_table.h), computed once per camera
+// model. A frame is, per 16x16-pixel tile: the candidate primitives whose
+// conservative footprint can meet its rays (render/camera_scene.h,
+// render/tile_culling.h); the nearest hit per pixel centre
+// (render/hit_kernels.h); Lambertian shading (render/shading.h); then pixels
 // whose hit region (primitive, checker cell) differs from a neighbour's are
-// re-rendered with the N sub-samples (box-filter anti-aliasing); then exposure
-// and sensor noise (deterministic for a seed and frame index).
+// re-rendered from the table's N sub-samples (box-filter anti-aliasing,
+// render/anti_aliasing.h); then exposure and sensor noise, deterministic for a
+// seed and frame index (render/sensor_noise.h, render/frame_output.h).
 //
 //   RayTable table = RayTable::Build(camera);             // once per camera model
 //   Image img = Render(scene, table, T_world_cam, options);
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
-#include <cstdlib>
-#include <memory>
-#include <new>
-#include <type_traits>
+#include <string>
 #include <utility>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
+#include "render/ray_table.h"
 #include "scene.h"
-#include "vgrasp/camera/camera_model.h"
 #include "vgrasp/image.h"
 
 namespace vgrasp::sim {
 
-// std::allocator that leaves elements uninitialised (no memset, and pages a
-// lazy ray table never needs are never touched). Blocks of 2 MB and more are
-// 2 MB aligned and marked for transparent huge pages where the kernel offers
-// them (madvise mode): a ray table's first touch then costs a few faults, not
-// one per 4 KB page (page faults are expensive on virtual machines).
-template <typename T>
-struct NoInitAllocator : std::allocator<T> {
-  static constexpr size_t kHuge = size_t(1) << 21;
-  template <typename U>
-  struct rebind {
-    using other = NoInitAllocator<U>;
-  };
-  NoInitAllocator() = default;
-  template <typename U>
-  NoInitAllocator(const NoInitAllocator<U>&) {}
-  T* allocate(size_t n) {
-    const size_t bytes = n * sizeof(T);
-    if (bytes < kHuge) return std::allocator<T>::allocate(n);
-    void* p = std::aligned_alloc(kHuge, (bytes + kHuge - 1) / kHuge * kHuge);
-    if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    madvise(p, (bytes + kHuge - 1) / kHuge * kHuge, MADV_HUGEPAGE);  // a hint; failure is harmless
-#endif
-    return static_cast<T*>(p);
-  }
-  void deallocate(T* p, size_t n) {
-    if (n * sizeof(T) < kHuge) std::allocator<T>::deallocate(p, n);
-    else std::free(p);
-  }
-  template <typename U>
-  void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value) {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <typename U, typename... A>
-  void construct(U* p, A&&... a) {
-    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
-  }
-};
-using RayVector = std::vector<float, NoInitAllocator<float>>;
+// What a render did, summed over its passes (motion blur steps); filled only
+// when RenderOptions::stats points here. Times are thread CPU time (the build
+// machines are shared: wall time says little).
+struct RenderStats {
+  int passes = 0;
+  double tiles_ms = 0;         // scene preparation and the tile passes
+  double visibility_ms = 0;    // of which nearest hits
+  double shading_ms = 0;       // of which shading
+  double antialias_ms = 0;
+  size_t primitives = 0;       // visible primitives after back-face culling (last pass)
+  size_t tiles = 0;            // tiles of the image (last pass)
+  size_t candidates = 0;       // candidates summed over the tiles (last pass)
+  size_t edge_pixels = 0;      // anti-aliased pixels (summed)
+  // Primitives that are candidates in more than a quarter of the tiles (last pass).
+  std::vector<std::pair<std::string, int>> wide_primitives;
 
-class RayTable {
- public:
-  static constexpr int kTile = 16;
-  // samples: anti-aliasing sub-samples per edge pixel, 4 (rotated grid), 8 or 16 (n-rooks).
-  static RayTable Build(const CameraModel& camera, int samples = 4);
-  // The same rays, computed per 16x16 tile the first time a frame needs them
-  // (centre rays of the tiles a frame covers; sub-sample rays only of tiles with
-  // anti-aliased edge pixels): a tracking window costs only its own tiles, and a
-  // whole frame only the sub-samples of its edge tiles. Thread-safe (the render
-  // calls Prepare*). Keeps a clone of the camera. Images are bit-identical to
-  // Build()'s (tile bounds are widened by a ray spacing, which only adds
-  // primitives that hit no ray of the tile to its candidate list).
-  static std::shared_ptr<const RayTable> BuildLazy(const CameraModel& camera, int samples = 4);
-  // Make the centre rays and bounds of every tile meeting R (pixels) valid.
-  void PrepareCentres(int tx0, int ty0, int tx1, int ty1) const;
-  // Make the sub-sample rays of tile `tile` valid.
-  void PrepareSamples(int tile) const;
-  bool lazy() const { return lazy_ != nullptr; }
-
-  int width = 0, height = 0, samples = 0;
-  int tiles_x = 0, tiles_y = 0;
-  // Pixel-centre rays (x/z, y/z), structure of arrays, row-major.
-  RayVector cx, cy;
-  // Sub-sample rays, tile-major (a tile's samples are one contiguous block, so
-  // a lazy table touches one page per edge tile, not one per tile row): pixel
-  // (u, v), sample k at index SampleIndex(u, v) + k.
-  RayVector sx, sy;
-  size_t SampleIndex(int u, int v) const {
-    const size_t tile = static_cast<size_t>(v / kTile) * tiles_x + u / kTile;
-    return ((tile * kTile + v % kTile) * kTile + u % kTile) * samples;
-  }
-  std::vector<float> sub_offsets;  // 2 * samples pixel offsets (du, dv)
-  // Per tile: normalised-coordinate bounds [xmin, xmax, ymin, ymax].
-  std::vector<float> tile_bounds;
-  bool empty() const { return width == 0; }
-
- private:
-  struct Lazy;
-  static RayTable Layout(const CameraModel& camera, int samples);
-  void ComputeCentres(const CameraModel& camera, int tile, bool exact_bounds) const;
-  void ComputeSamples(const CameraModel& camera, int tile) const;
-  std::shared_ptr<Lazy> lazy_;
+  std::string Summary() const;  // a few lines for a terminal
 };
 
 struct RenderOptions {
@@ -133,6 +58,7 @@ struct RenderOptions {
   // result marks it as Image::valid and is 0 outside; inside, every pixel equals
   // the whole frame's (same rays, anti-aliasing and noise).
   ImageRect window;
+  RenderStats* stats = nullptr;  // non-null: filled (costs a few clock reads per tile)
 };
 
 // T_world_cam_end: the camera pose at the end of the exposure (motion blur only).

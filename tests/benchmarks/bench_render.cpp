@@ -5,6 +5,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "../sim/facing_valve.h"
 #include "sim_backend.h"
@@ -43,10 +45,32 @@ Value Scenario(bool near, int samples) {
   return doc;
 }
 
+// VGRASP_SIM_RENDER_STATS=1: where one frame's time goes (RenderOptions::stats).
+void PrintRenderStats(const SimBackend& sim, const std::string& camera) {
+  const auto& robot = sim.scenario().robot;
+  const vgrasp::CameraModel& model = camera == "head_left"    ? *robot.head_left
+                                     : camera == "head_right" ? *robot.head_right
+                                                              : *robot.wrist[camera == "wrist_left" ? 0 : 1].camera;
+  const auto& rs = sim.scenario().sim.render;
+  const auto table = vgrasp::sim::RayTable::BuildLazy(model, rs.antialias_samples);
+  vgrasp::sim::RenderOptions opt;
+  opt.exposure = rs.exposure;
+  opt.noise_sigma = rs.noise_sigma;
+  vgrasp::sim::RenderStats stats;
+  opt.stats = &stats;
+  vgrasp::sim::Render(sim.BuildScene(), *table, sim.T_world_camera(camera), opt);
+  std::fprintf(stderr, "%s (first frame: the ray table's tiles are built in it)\n%s", camera.c_str(),
+               stats.Summary().c_str());
+  stats = vgrasp::sim::RenderStats();
+  vgrasp::sim::Render(sim.BuildScene(), *table, sim.T_world_camera(camera), opt);
+  std::fprintf(stderr, "%s (second frame)\n%s", camera.c_str(), stats.Summary().c_str());
+}
+
 void RenderCamera(benchmark::State& state, const char* camera, bool near, int samples) {
   LoadPlugins();
   SimBackend sim(ParseSimScenario(Scenario(near, samples)), 0);
   sim.RenderCamera(camera);  // builds the ray table once
+  if (std::getenv("VGRASP_SIM_RENDER_STATS")) PrintRenderStats(sim, camera);
   for (auto _ : state) {
     vgrasp::Image img = sim.RenderCamera(camera);
     benchmark::DoNotOptimize(img.data());
