@@ -53,7 +53,8 @@ inline float HitSphere(const CameraPrimitive& p, float x, float y) {
 
 // The cylinder's roots (-B ± sqrt(disc)) / 2A: the visibility pass multiplies by
 // 0.5 / A, the sub-samples divide by 2A. The two differ in the last bit; both
-// are kept because renders are pinned byte for byte (tests/sim/test_render_golden.cpp).
+// are kept because renders are pinned byte for byte (tests/sim/test_render_golden.cpp:
+// one form for both passes changes 9 of its 110 renders).
 enum class CylinderRoots { kTimesHalfInverseA, kDividedByTwoA };
 
 // A cylinder's side surface in its own frame: ray origin O, direction D = R^T (x, y, 1).

@@ -26,7 +26,8 @@ constexpr int kNoRegion = -1;
 // How a noise texel's modulation `mod` enters the colour. The centre pass
 // modulates the lit colour, the sub-samples light the modulated albedo (the
 // general shading's order); they differ in the last bit, and both are kept
-// because renders are pinned byte for byte (tests/sim/test_render_golden.cpp).
+// because renders are pinned byte for byte (tests/sim/test_render_golden.cpp:
+// the centre form for the sub-samples too changes 1 of its 110 renders).
 enum class NoiseColourForm {
   kLitThenModulated,   // ((albedo · light + emission) − emission) · mod + emission
   kModulatedThenLit,   // albedo · mod · light + emission
