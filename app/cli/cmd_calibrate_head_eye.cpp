@@ -148,7 +148,8 @@ int RunHeadEye(const HeadEyeCliOptions& opts, const Context& ctx) {
   const std::vector<HeadEyeSample> samples = EyeInHandForm(ds.samples, ds.setup);
   HeadEyeOptions options;
   options.pairing = opts.pairs == "all" ? MotionPairing::kAll : MotionPairing::kConsecutive;
-  CheckHeadEyeSolvable(samples, options);  // throws Error(kDegenerate)
+  if (const HeadEyeSolvability s = CheckHeadEyeSolvable(samples, options); !s.solvable)
+    throw Error(ExitCode::kDegenerate, s.reason);
   const HeadEyeDiagnostics diag = DiagnoseHeadEyeData(samples, options);
 
   Value params = Value::Map();

@@ -13,16 +13,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
+#include <limits>
 
 #include "vgrasp/calib/camera_calibrator.h"
 #include "vgrasp/math/rotation.h"
+#include "vgrasp/plugin/options.h"
 #include "vgrasp/plugin/plugin.h"
 #include "vgrasp/plugin/registry.h"
 
 namespace vgrasp::camera_calibration {
 namespace {
 
+// The component's parameters: defaults here, schema and parsing from Fields().
 struct Options {
   std::string loss = "huber";
   double loss_scale_px = 1.0;
@@ -35,6 +37,25 @@ struct Options {
   double outlier_factor = 3.0;
   double outlier_min_px = 0.5;
   bool check_gradients = false;
+
+  template <class F>
+  void Fields(F& f) {
+    f.String("loss", loss, "robust loss on each corner's residual", {"huber", "cauchy", "soft_l1", "none"});
+    f.Number("loss_scale_px", loss_scale_px, "residual (px) where the robust loss starts to down-weight",
+             Range::Positive());
+    f.Integer("max_iterations", max_iterations, "Levenberg-Marquardt iterations per stage", Range::NonNegative());
+    f.Bool("rational", rational, "opencv model: also estimate k4, k5, k6");
+    f.Bool("fix_k3", fix_k3, "opencv model: keep k3 = 0");
+    f.Bool("tangential", tangential, "opencv model: estimate p1, p2");
+    f.Integer("min_views", min_views, "refuse with fewer usable views (pairs for stereo)", Range::AtLeast(1));
+    f.Integer("min_points", min_points, "a view needs at least this many corners to be used (a homography needs 4)",
+              Range::AtLeast(4));
+    f.Number("outlier_factor", outlier_factor, "a view is an outlier when its RMS exceeds this times the median",
+             Range::Positive());
+    f.Number("outlier_min_px", outlier_min_px, "... and exceeds this many pixels", Range::NonNegative());
+    f.Bool("check_gradients", check_gradients,
+           "debug: verify the analytic Jacobians numerically at every step (slow)");
+  }
 };
 
 // One observed pattern point. Blocks: camera params (N), pose of the pattern in
@@ -233,90 +254,78 @@ ceres::Solver::Summary AdjustMono(CameraState& cam, const std::vector<PatternVie
   return summary;
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
+// T_right_left from each pair of views; the medoid (robust to a bad view).
+Pose6 MedoidRig(const CameraState& left, const CameraState& right) {
+  std::vector<Transform> candidates;
+  for (size_t v = 0; v < left.poses.size(); ++v)
+    candidates.push_back(FromPose6(right.poses[v]) * FromPose6(left.poses[v]).inverse());
+  size_t best = 0;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    double cost = 0;
+    for (size_t j = 0; j < candidates.size(); ++j) {
+      const auto d = ComparePoses(candidates[i], candidates[j]);
+      cost += d.rotation_rad * 1000 + d.translation_mm;
+    }
+    if (cost < best_cost) best_cost = cost, best = i;
+  }
+  return ToPose6(candidates[best]);
 }
 
-// Per-view RMS (px) of camera `cam` with poses of the pattern in that camera.
-std::vector<double> ViewRms(const CameraModel& cam, const std::vector<PatternView>& views,
-                            const std::vector<Transform>& T_cam_pattern, double* sum_sq, int* count) {
-  std::vector<double> out;
-  for (size_t v = 0; v < views.size(); ++v) {
-    double s = 0;
-    for (size_t i = 0; i < views[v].object_points.size(); ++i) {
-      const auto q = cam.Project(T_cam_pattern[v] * views[v].object_points[i]);
-      const double e = q ? (*q - views[v].image_points[i]).squaredNorm() : 1e12;
-      s += e;
+// One joint adjustment of both cameras, the left poses and T_right_left.
+ceres::Solver::Summary AdjustStereo(CameraState cams[2], const CameraCalibrationProblem& pr, Pose6* rig,
+                                    const Options& o) {
+  const std::vector<PatternView>* views[2] = {&pr.left, &pr.right};
+  ceres::Problem problem;
+  AddCamera(problem, cams[0], o);
+  AddCamera(problem, cams[1], o);
+  problem.AddParameterBlock(rig->data(), 6);
+  auto* ordering = new ceres::ParameterBlockOrdering;
+  for (size_t v = 0; v < pr.left.size(); ++v) {
+    for (int c = 0; c < 2; ++c) {
+      const PatternView& pv = (*views[c])[v];
+      for (size_t i = 0; i < pv.object_points.size(); ++i) {
+        auto* cost = new ReprojectionCost(cams[c].model->Clone(), pv.object_points[i], pv.image_points[i], c == 1);
+        if (c == 0)
+          problem.AddResidualBlock(cost, MakeLoss(o), cams[0].params.data(), cams[0].poses[v].data());
+        else
+          problem.AddResidualBlock(cost, MakeLoss(o), cams[1].params.data(), cams[0].poses[v].data(), rig->data());
+      }
     }
-    *sum_sq += s;
-    *count += static_cast<int>(views[v].object_points.size());
-    out.push_back(std::sqrt(s / std::max<size_t>(1, views[v].object_points.size())));
+    ordering->AddElementToGroup(cams[0].poses[v].data(), 0);
   }
-  return out;
+  ordering->AddElementToGroup(cams[0].params.data(), 1);
+  ordering->AddElementToGroup(cams[1].params.data(), 1);
+  ordering->AddElementToGroup(rig->data(), 1);
+  ceres::Solver::Options so = SolverOptions(o);
+  so.linear_solver_ordering.reset(ordering);
+  ceres::Solver::Summary s;
+  ceres::Solve(so, &problem, &s);
+  if (s.IsSolutionUsable()) {
+    cams[0].model->set_params(cams[0].params);
+    cams[1].model->set_params(cams[1].params);
+  }
+  return s;
 }
 
 class CeresBaCalibrator final : public CameraCalibrator {
  public:
-  static ParamSchema Schema() {
-    ParamSchema s;
-    s.String("loss", "huber", "robust loss on each corner's residual", {"huber", "cauchy", "soft_l1", "none"})
-        .Number("loss_scale_px", 1.0, "residual (px) where the robust loss starts to down-weight")
-        .Integer("max_iterations", 200, "Levenberg-Marquardt iterations per stage")
-        .Bool("rational", false, "opencv model: also estimate k4, k5, k6")
-        .Bool("fix_k3", false, "opencv model: keep k3 = 0")
-        .Bool("tangential", true, "opencv model: estimate p1, p2")
-        .Integer("min_views", 3, "refuse with fewer usable views (pairs for stereo)")
-        .Integer("min_points", 6, "a view needs at least this many corners to be used")
-        .Number("outlier_factor", 3.0, "a view is an outlier when its RMS exceeds this times the median")
-        .Number("outlier_min_px", 0.5, "... and exceeds this many pixels")
-        .Bool("check_gradients", false, "debug: verify the analytic Jacobians numerically at every step (slow)");
-    return s;
+  explicit CeresBaCalibrator(const Value& p)
+      : o_(OptionsFromValue<Options>(p, "camera_calibrator/ceres_ba")) {}
+
+  std::vector<int> DoFindOutlierViews(const std::vector<double>& per_view_rms_px) const override {
+    return FindOutlierViews(per_view_rms_px, o_.outlier_factor, o_.outlier_min_px);
   }
 
-  explicit CeresBaCalibrator(const Value& p) {
-    o_.loss = p.GetString("loss", o_.loss);
-    o_.loss_scale_px = p.GetDouble("loss_scale_px", o_.loss_scale_px);
-    o_.max_iterations = static_cast<int>(p.GetInt("max_iterations", o_.max_iterations));
-    o_.rational = p.GetBool("rational", o_.rational);
-    o_.fix_k3 = p.GetBool("fix_k3", o_.fix_k3);
-    o_.tangential = p.GetBool("tangential", o_.tangential);
-    o_.min_views = static_cast<int>(p.GetInt("min_views", o_.min_views));
-    o_.min_points = static_cast<int>(p.GetInt("min_points", o_.min_points));
-    o_.outlier_factor = p.GetDouble("outlier_factor", o_.outlier_factor);
-    o_.outlier_min_px = p.GetDouble("outlier_min_px", o_.outlier_min_px);
-    o_.check_gradients = p.GetBool("check_gradients", o_.check_gradients);
-    if (o_.loss_scale_px <= 0) p.At("loss_scale_px").Fail("loss_scale_px must be > 0");
-    if (o_.min_views < 1) p.At("min_views").Fail("min_views must be >= 1");
-    if (o_.min_points < 4) p.At("min_points").Fail("min_points must be >= 4 (a homography needs 4)");
-  }
-
-  CameraCalibrationResult Calibrate(const CameraCalibrationProblem& pr) const override {
+  // Problem already checked by Calibrate (model, image size, pairing, counts).
+  CameraCalibrationResult DoCalibrate(const CameraCalibrationProblem& pr) const override {
     CameraCalibrationResult r;
     auto progress = [&](const std::string& m) {
       if (pr.progress) pr.progress(m);
     };
     const bool stereo = !pr.right.empty();
-    if (!Registry::Default().Find(kind::kCameraModel, pr.model)) {
-      r.message = "unknown camera model '" + pr.model + "' (is the camera_models plugin loaded?)";
-      return r;
-    }
-    if (pr.width <= 0 || pr.height <= 0) {
-      r.message = "the image size is not set";
-      return r;
-    }
-    if (stereo && pr.right.size() != pr.left.size()) {
-      r.message = "stereo views must be paired: " + std::to_string(pr.left.size()) + " left and " +
-                  std::to_string(pr.right.size()) + " right views";
-      return r;
-    }
     for (const auto* list : {&pr.left, &pr.right})
       for (const auto& v : *list) {
-        if (v.object_points.size() != v.image_points.size()) {
-          r.message = "view " + v.source + ": object and image point counts differ";
-          return r;
-        }
         if (static_cast<int>(v.object_points.size()) < o_.min_points) {
           r.message = "view " + v.source + " has " + std::to_string(v.object_points.size()) +
                       " points; at least " + std::to_string(o_.min_points) + " are needed";
@@ -351,87 +360,23 @@ class CeresBaCalibrator final : public CameraCalibrator {
     }
     Pose6 rig = Pose6::Zero();
     if (stereo) {
-      // T_right_left from each pair; start at the medoid (robust to a bad view).
-      std::vector<Transform> candidates;
-      for (size_t v = 0; v < pr.left.size(); ++v)
-        candidates.push_back(FromPose6(cams[1].poses[v]) * FromPose6(cams[0].poses[v]).inverse());
-      size_t best = 0;
-      double best_cost = std::numeric_limits<double>::infinity();
-      for (size_t i = 0; i < candidates.size(); ++i) {
-        double cost = 0;
-        for (size_t j = 0; j < candidates.size(); ++j) {
-          const auto d = ComparePoses(candidates[i], candidates[j]);
-          cost += d.rotation_rad * 1000 + d.translation_mm;
-        }
-        if (cost < best_cost) best_cost = cost, best = i;
-      }
-      rig = ToPose6(candidates[best]);
+      rig = MedoidRig(cams[0], cams[1]);
       progress("joint bundle adjustment of the stereo rig");
-      ceres::Problem problem;
-      AddCamera(problem, cams[0], o_);
-      AddCamera(problem, cams[1], o_);
-      problem.AddParameterBlock(rig.data(), 6);
-      auto* ordering = new ceres::ParameterBlockOrdering;
-      for (size_t v = 0; v < pr.left.size(); ++v) {
-        for (int c = 0; c < 2; ++c) {
-          const PatternView& pv = (*views[c])[v];
-          for (size_t i = 0; i < pv.object_points.size(); ++i) {
-            auto* cost = new ReprojectionCost(cams[c].model->Clone(), pv.object_points[i], pv.image_points[i], c == 1);
-            if (c == 0)
-              problem.AddResidualBlock(cost, MakeLoss(o_), cams[0].params.data(), cams[0].poses[v].data());
-            else
-              problem.AddResidualBlock(cost, MakeLoss(o_), cams[1].params.data(), cams[0].poses[v].data(), rig.data());
-          }
-        }
-        ordering->AddElementToGroup(cams[0].poses[v].data(), 0);
-      }
-      ordering->AddElementToGroup(cams[0].params.data(), 1);
-      ordering->AddElementToGroup(cams[1].params.data(), 1);
-      ordering->AddElementToGroup(rig.data(), 1);
-      ceres::Solver::Options so = SolverOptions(o_);
-      so.linear_solver_ordering.reset(ordering);
-      ceres::Solver::Summary s;
-      ceres::Solve(so, &problem, &s);
+      const auto s = AdjustStereo(cams, pr, &rig, o_);
       iterations += static_cast<int>(s.iterations.size());
       if (!s.IsSolutionUsable()) {
         r.message = "the joint bundle adjustment failed: " + s.message;
         return r;
       }
-      cams[0].model->set_params(cams[0].params);
-      cams[1].model->set_params(cams[1].params);
     }
 
-    // Report: plain (non-robust) residuals.
-    const Transform T_right_left = FromPose6(rig);
-    std::vector<Transform> T_left_pattern, T_right_pattern;
-    for (const auto& p : cams[0].poses) {
-      T_left_pattern.push_back(FromPose6(p));
-      T_right_pattern.push_back(T_right_left * T_left_pattern.back());
-    }
-    double sum_sq = 0;
-    int count = 0;
-    r.per_view_rms_px = ViewRms(*cams[0].model, pr.left, T_left_pattern, &sum_sq, &count);
-    if (stereo) {
-      const auto right = ViewRms(*cams[1].model, pr.right, T_right_pattern, &sum_sq, &count);
-      r.per_view_rms_px.insert(r.per_view_rms_px.end(), right.begin(), right.end());
-    }
-    r.rms_px = std::sqrt(sum_sq / std::max(1, count));
-    const double med = Median(r.per_view_rms_px);
-    for (size_t i = 0; i < r.per_view_rms_px.size(); ++i)
-      if (r.per_view_rms_px[i] > o_.outlier_factor * med && r.per_view_rms_px[i] > o_.outlier_min_px)
-        r.outlier_views.push_back(static_cast<int>(i));
+    // Calibrate reports the residuals, outliers and summary from these.
+    r.T_right_left = FromPose6(rig);
+    for (const auto& p : cams[0].poses) r.T_cam_pattern.push_back(FromPose6(p));
     r.left = std::move(cams[0].model);
     if (stereo) r.right = std::move(cams[1].model);
-    r.T_right_left = T_right_left;
-    r.T_cam_pattern = T_left_pattern;
     r.iterations = iterations;
     r.ok = true;
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "%s calibration of %s model: RMS %.4f px over %d corners, %d outlier views",
-                  stereo ? "stereo" : "mono", pr.model.c_str(), r.rms_px, count,
-                  static_cast<int>(r.outlier_views.size()));
-    r.message = buf;
-    progress("done");
     return r;
   }
 
@@ -447,6 +392,6 @@ VGRASP_PLUGIN("camera_calibration", "1.0.0",
   using vgrasp::camera_calibration::CeresBaCalibrator;
   plugin.Add<vgrasp::CameraCalibrator>(
       "ceres_ba", "bundle adjustment of intrinsics, pattern poses and T_right_left (robust loss)",
-      CeresBaCalibrator::Schema(),
+      vgrasp::SchemaFor<vgrasp::camera_calibration::Options>(),
       [](const vgrasp::Value& p) { return std::make_unique<CeresBaCalibrator>(p); });
 }

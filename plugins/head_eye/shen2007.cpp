@@ -1,42 +1,31 @@
 // shen2007: the chapter's head-eye calibration (§3.2), linear parts here; the
-// Z-Y-Z refinement (eq. 21-23) is in nls.cpp with the other Ceres code.
+// Z-Y-Z refinement (eq. 21, eq. 22, eq. 23) is in zyz_refinement.cpp (Ceres).
 #include <Eigen/SVD>
 
 #include <cmath>
 #include <cstdio>
 
-#include "methods.h"
-#include "vgrasp/error.h"
+#include "shen2007.h"
 #include "vgrasp/math/rotation.h"
 
 namespace vgrasp::head_eye {
 
-bool Precheck(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options, HeadEyeResult* result) {
-  try {
-    CheckHeadEyeSolvable(samples, options);
-  } catch (const Error& e) {
-    result->status = CalibrationStatus::kFailed;
-    result->message = e.what();
-    return false;
-  }
-  return true;
-}
-
 Eigen::Vector3d SolveTranslationLs(const std::vector<HeadEyeMotion>& motions, const Eigen::Matrix3d& R_m) {
-  // eq. 24-26, stacked for all motions.
+  // eq. 24 per motion, eq. 25 stacked for all motions, eq. 26 least squares.
   Eigen::MatrixXd A(3 * motions.size(), 3);
   Eigen::VectorXd b(3 * motions.size());
   for (size_t k = 0; k < motions.size(); ++k) {
     A.block<3, 3>(3 * k, 0) = motions[k].T_L.rotation() - Eigen::Matrix3d::Identity();
     b.segment<3>(3 * k) = R_m * motions[k].T_R.translation() - motions[k].T_L.translation();
   }
-  return A.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(b);
+  return A.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(b);  // eq. 26
 }
 
 namespace {
 
-// eq. 17-20: ω_L = R_m ω_R is linear in the 9 entries of R_m (column-major
-// vec: R ω = Σ_j ω_j R.col(j)). Returns the unconstrained 3x3 estimate.
+// eq. 17: ω_L = R_m ω_R; eq. 18, eq. 19: linear in the 9 entries of R_m
+// (column-major vec: R ω = Σ_j ω_j R.col(j)), 3 equations per motion, stacked;
+// eq. 20: least squares. Returns the unconstrained 3x3 estimate.
 Eigen::Matrix3d LinearRotation(const std::vector<AxisPair>& axes) {
   std::vector<AxisPair> rows = axes;
   // Two motions (or coplanar axes) leave the 9-unknown system rank 6; the
@@ -72,14 +61,13 @@ Eigen::Matrix3d LinearRotation(const std::vector<AxisPair>& axes) {
 
 }  // namespace
 
-HeadEyeResult SolveShen2007(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options,
-                            const Shen2007Params& params) {
-  HeadEyeResult result;
+HeadEyeEstimate SolveShen2007(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options,
+                              const Shen2007Options& params) {
+  HeadEyeEstimate result;
   result.method = "shen2007";
-  if (!Precheck(samples, options, &result)) return result;
-  const std::vector<HeadEyeMotion> motions = MakeHeadEyeMotions(samples, options.pairing);
+  const std::vector<HeadEyeMotion> motions = MakeHeadEyeMotions(samples, options.pairing);  // eq. 11
 
-  // Rotation axes (eq. 13, 15-16). Motions under min_angle carry no axis.
+  // Rotation axes (eq. 13, eq. 15, eq. 16). Motions under min_angle carry no axis.
   std::vector<AxisPair> axes;
   for (const auto& m : motions) {
     const Eigen::Vector3d wL = AxisAngleFromRotation(m.T_L.rotation());
@@ -105,12 +93,11 @@ HeadEyeResult SolveShen2007(const std::vector<HeadEyeSample>& samples, const Hea
   Eigen::Matrix3d R_m = Orthonormalize(R_lin);
   int iterations = 0;
   if (params.refine_zyz) {
-    const Eigen::Vector3d zyz = RefineZyz(axes, ZyzFromRotation(R_m), &iterations);  // eq. 21-23
+    const Eigen::Vector3d zyz = RefineZyz(axes, ZyzFromRotation(R_m), &iterations);  // eq. 21, eq. 22, eq. 23
     R_m = RotationFromZyz(zyz);
   }
-  const Eigen::Vector3d p_m = SolveTranslationLs(motions, R_m);  // eq. 24-26
+  const Eigen::Vector3d p_m = SolveTranslationLs(motions, R_m);  // eq. 24, eq. 25, eq. 26
   result.T_head_cam = MakeTransform(R_m, p_m);
-  FinishHeadEyeResult(samples, &result);
   result.status = CalibrationStatus::kOk;
   char buf[160];
   std::snprintf(buf, sizeof buf, "linear LS on %zu rotation axes, Z-Y-Z refinement %s (%d iterations), translation LS",

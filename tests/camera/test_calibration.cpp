@@ -183,13 +183,37 @@ TEST(CeresBa, RefusesTooFewViewsOrPoints) {
   problem.left[2].image_points.pop_back();
   r = MakeCalibrator()->Calibrate(problem);
   EXPECT_NE(r.message.find("view view2: object and image point counts differ"), std::string::npos) << r.message;
-  Value bad = Value::Map();
-  bad.Set("loss_scale_px", -1.0);
-  try {
-    MakeCalibrator(bad);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("loss_scale_px must be > 0"), std::string::npos) << e.what();
+}
+
+// A bad parameter is an Error(kConfig) at creation, naming the component and
+// the key: NaN, out of range, wrong type, a value outside the choices, unknown.
+TEST(CeresBa, BadParameterIsAConfigErrorNamingTheKey) {
+  struct Case {
+    std::string key;
+    Value value;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {"loss_scale_px", Value(-1.0), "must be > 0"},
+      {"loss_scale_px", Value(std::nan("")), "must be a finite number"},
+      {"min_points", Value(int64_t{3}), "must be in [4, "},
+      {"max_iterations", Value("many"), "must be an integer"},
+      {"loss", Value("l2"), "choose one of"},
+      {"outlier_factr", Value(3.0), "unknown parameter"},
+  };
+  for (const Case& c : cases) {
+    Value bad = Value::Map();
+    bad.Set(c.key, c.value);
+    try {
+      MakeCalibrator(bad);
+      ADD_FAILURE() << "accepted " << c.key;
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.code(), ExitCode::kConfig) << what;
+      EXPECT_NE(what.find("camera_calibrator/ceres_ba: "), std::string::npos) << what;
+      EXPECT_NE(what.find("'" + c.key + "'"), std::string::npos) << what;
+      EXPECT_NE(what.find(c.says), std::string::npos) << what;
+    }
   }
 }
 
@@ -258,6 +282,11 @@ TEST(CalibrateCli, RefusalsAreClear) {
                            "' --pattern chessboard:9x6:25 --out " + (tmp / "cam.yaml"));
   EXPECT_EQ(r.exit_code, 4);
   EXPECT_NE(r.err.find("--images: no images match"), std::string::npos) << r.err;
+  // A bad calibrator parameter is a configuration error (exit 3) naming the key,
+  // raised before any image is read.
+  r = testing::RunCli("calibrate camera --images x --pattern chessboard:9x6:25 --loss l2 --out " + (tmp / "cam.yaml"));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("camera_calibrator/ceres_ba: parameter 'loss' is 'l2'"), std::string::npos) << r.err;
   r = testing::RunCli("calibrate camera --images x --pattern checker:9:25 --out " + (tmp / "cam.yaml"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("expected chessboard:COLSxROWS:SQUARE_MM"), std::string::npos) << r.err;

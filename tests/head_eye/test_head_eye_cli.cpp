@@ -439,6 +439,27 @@ TEST(HeadEyeCli, BadParamIsAUsageError) {
   EXPECT_NE(all.err.find("--param applies to one method"), std::string::npos) << all.err;
 }
 
+// A bad method parameter is a configuration error (exit 3) naming the key.
+TEST(HeadEyeCli, BadMethodParameterIsAConfigErrorNamingTheKey) {
+  TempDir dir;
+  Write(dir / "d.yaml", DatasetText(testing::MakeSyntheticHeadEye({}).samples));
+  const struct {
+    std::string args, says;
+  } cases[] = {
+      {"--param loss_scale=.nan", "head_eye_calibrator/refined: parameter 'loss_scale' must be a finite number"},
+      {"--param rounds=-2", "head_eye_calibrator/refined: parameter 'rounds' must be in [0, "},
+      {"--param per_axis_noise=maybe", "head_eye_calibrator/refined: parameter 'per_axis_noise' must be a bool"},
+      {"--param sigmas=1", "head_eye_calibrator/refined: unknown parameter 'sigmas'"},
+      {"--method shen2007 --param min_angle_deg=-0.5",
+       "head_eye_calibrator/shen2007: parameter 'min_angle_deg' must be >= 0"},
+  };
+  for (const auto& c : cases) {
+    const auto r = RunCli(Calibrate("--data " + (dir / "d.yaml") + " " + c.args));
+    EXPECT_EQ(r.exit_code, 3) << c.args;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+  }
+}
+
 TEST(HeadEyeCli, MissingDataFileIsBadInput) {
   const auto r = RunCli(Calibrate("--data /nonexistent/dataset.yaml"));
   EXPECT_EQ(r.exit_code, 4);

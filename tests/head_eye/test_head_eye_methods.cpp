@@ -45,6 +45,42 @@ TEST(HeadEyeCalibrator, AllSevenMethodsAreRegistered) {
   for (const auto& m : kMethods) EXPECT_NE(Reg().Find(kind::kHeadEyeCalibrator, m), nullptr) << m;
 }
 
+// A bad parameter is an Error(kConfig) at creation, naming the component and
+// the key: NaN, out of range, wrong type, a value outside the choices, and an
+// unknown key (for the parameterless OpenCV methods too).
+TEST(HeadEyeCalibrator, BadParameterIsAConfigErrorNamingTheKey) {
+  struct Case {
+    std::string method, key;
+    Value value;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {"refined", "loss_scale", Value(std::nan("")), "must be a finite number"},
+      {"refined", "loss_scale", Value(0.0), "must be > 0"},
+      {"refined", "rounds", Value(int64_t{-1}), "must be in [0, "},
+      {"refined", "sigma_t_mm", Value("one"), "must be a number"},
+      {"refined", "loss", Value("l2"), "l2"},
+      {"refined", "lossscale", Value(4.0), "unknown parameter"},
+      {"shen2007", "min_angle_deg", Value(-1.0), "must be >= 0"},
+      {"shen2007", "refine_zyz", Value(int64_t{3}), "must be a bool"},
+      {"tsai_lenz", "loss", Value("huber"), "unknown parameter"},
+  };
+  for (const Case& c : cases) {
+    Value p = Value::Map();
+    p.Set(c.key, c.value);
+    try {
+      Reg().Create<HeadEyeCalibrator>(c.method, p);
+      ADD_FAILURE() << c.method << " accepted " << c.key;
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.code(), ExitCode::kConfig) << what;
+      EXPECT_NE(what.find("head_eye_calibrator/" + c.method), std::string::npos) << what;
+      EXPECT_NE(what.find("'" + c.key + "'"), std::string::npos) << what;
+      EXPECT_NE(what.find(c.says), std::string::npos) << what;
+    }
+  }
+}
+
 // Exact data: every method must recover T_head_cam to 1e-6 deg and 1e-6 mm
 // (the bar; double precision leaves ~1e-9 on these magnitudes).
 TEST(HeadEyeCalibrator, NoiseFreeEveryMethodRecoversTruth) {
@@ -386,7 +422,7 @@ TEST(HeadEyeDiagnostics, WarnsOnNearlyParallelAxes) {
   EXPECT_GT(d.max_axis_angle_deg, 1);  // above the error threshold
   ASSERT_FALSE(d.warnings.empty());
   EXPECT_NE(d.warnings[0].find("axes span only"), std::string::npos);
-  EXPECT_NO_THROW(CheckHeadEyeSolvable(s, {}));
+  EXPECT_TRUE(CheckHeadEyeSolvable(s, {}).solvable);
 }
 
 TEST(HeadEyeDiagnostics, ParallelAxesAndTooFewSamplesAreErrors) {
@@ -398,21 +434,20 @@ TEST(HeadEyeDiagnostics, ParallelAxesAndTooFewSamplesAreErrors) {
     smp.T_cam_pattern = base.T_head_cam.inverse() * smp.T_base_head.inverse() * base.T_base_pattern;
     s.push_back(smp);
   }
-  try {
-    CheckHeadEyeSolvable(s, {});
-    FAIL() << "parallel axes accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ExitCode::kDegenerate);
-    EXPECT_NE(std::string(e.what()).find("parallel"), std::string::npos);
+  const HeadEyeSolvability parallel = CheckHeadEyeSolvable(s, {});
+  EXPECT_FALSE(parallel.solvable) << "parallel axes accepted";
+  EXPECT_NE(parallel.reason.find("parallel"), std::string::npos) << parallel.reason;
+  // Every method refuses them the same way, through Calibrate's check.
+  for (const auto& m : kMethods) {
+    const HeadEyeResult r = Solve(m, s);
+    EXPECT_EQ(r.status, CalibrationStatus::kFailed) << m;
+    EXPECT_EQ(r.message, parallel.reason) << m;
+    EXPECT_EQ(r.method, m);
   }
   s.resize(2);
-  try {
-    CheckHeadEyeSolvable(s, {});
-    FAIL() << "two samples accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ExitCode::kDegenerate);
-    EXPECT_NE(std::string(e.what()).find("at least 3 samples"), std::string::npos);
-  }
+  const HeadEyeSolvability two = CheckHeadEyeSolvable(s, {});
+  EXPECT_FALSE(two.solvable) << "two samples accepted";
+  EXPECT_NE(two.reason.find("at least 3 samples"), std::string::npos) << two.reason;
   // The plugins report it as a status, not an exception.
   EXPECT_EQ(Solve("refined", s).status, CalibrationStatus::kFailed);
 }

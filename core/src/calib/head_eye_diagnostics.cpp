@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <limits>
 
-#include "vgrasp/error.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/math/statistics.h"
 
@@ -142,27 +141,25 @@ HeadEyeDiagnostics DiagnoseHeadEyeData(const std::vector<HeadEyeSample>& samples
   return d;
 }
 
-void CheckHeadEyeSolvable(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options,
-                          const HeadEyeCheckLimits& limits) {
+HeadEyeSolvability CheckHeadEyeSolvable(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options,
+                                        const HeadEyeCheckLimits& limits) {
   if (static_cast<int>(samples.size()) < limits.min_samples) {
-    throw Error(ExitCode::kDegenerate,
-                "need at least " + std::to_string(limits.min_samples) + " samples (two motions with different "
-                "rotation axes), found " + std::to_string(samples.size()));
+    return {false, "need at least " + std::to_string(limits.min_samples) + " samples (two motions with different "
+                   "rotation axes), found " + std::to_string(samples.size())};
   }
   const HeadEyeDiagnostics d = DiagnoseHeadEyeData(samples, options, limits);
   if (d.max_motion_angle_deg < limits.tiny_motion_deg) {
-    throw Error(ExitCode::kDegenerate,
-                Fmt("no motion rotates the head by more than %.2f deg (largest %.3g deg): the rotation axes, and "
-                    "so T_head_cam, are undetermined",
-                    limits.tiny_motion_deg, d.max_motion_angle_deg));
+    return {false, Fmt("no motion rotates the head by more than %.2f deg (largest %.3g deg): the rotation axes, and "
+                       "so T_head_cam, are undetermined",
+                       limits.tiny_motion_deg, d.max_motion_angle_deg)};
   }
   if (d.max_axis_angle_deg < limits.parallel_axes_deg) {
-    throw Error(ExitCode::kDegenerate,
-                Fmt("all motion rotation axes are parallel (largest angle between two axes %.3g deg, need > %.2g "
-                    "deg): the rotation about that axis and the translation along it are undetermined; add "
-                    "motions about other axes",
-                    d.max_axis_angle_deg, limits.parallel_axes_deg));
+    return {false, Fmt("all motion rotation axes are parallel (largest angle between two axes %.3g deg, need > %.2g "
+                       "deg): the rotation about that axis and the translation along it are undetermined; add "
+                       "motions about other axes",
+                       d.max_axis_angle_deg, limits.parallel_axes_deg)};
   }
+  return {};
 }
 
 std::vector<HeadEyeSampleResidual> HeadEyeResiduals(const std::vector<HeadEyeSample>& samples,

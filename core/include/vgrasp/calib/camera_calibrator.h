@@ -1,6 +1,14 @@
 // vgrasp::CameraCalibrator — the `camera_calibrator` component kind: pattern
 // views → camera intrinsics (and, for stereo, T_right_left). Pattern points in
 // mm in the pattern frame; image points are real (distorted) pixels.
+//
+//   auto calib = Registry::Default().Create<CameraCalibrator>("ceres_ba");
+//   CameraCalibrationResult r = calib->Calibrate(problem);
+//   if (r.ok) use(*r.left);
+//
+// A method implements the private DoCalibrate (Drake's non-virtual interface):
+// the public Calibrate checks the problem first and reports every fit the same
+// way (plain reprojection RMS per view and overall, outlier views, summary).
 #pragma once
 
 #include <Eigen/Core>
@@ -34,7 +42,7 @@ struct CameraCalibrationProblem {
 
 struct CameraCalibrationResult {
   bool ok = false;
-  std::string message;
+  std::string message;                      // what happened (always set)
   std::unique_ptr<CameraModel> left, right;
   Transform T_right_left = Transform::Identity();
   double rms_px = 0;                        // over all views and cameras
@@ -45,11 +53,29 @@ struct CameraCalibrationResult {
   int iterations = 0;                       // solver iterations, all stages
 };
 
+// Views whose RMS exceeds `factor` times the median (the upper middle value)
+// and `min_px`: indices into per_view_rms_px.
+std::vector<int> FindOutlierViews(const std::vector<double>& per_view_rms_px, double factor, double min_px);
+
 class CameraCalibrator : public Component {
  public:
   static constexpr const char* kKind = kind::kCameraCalibrator;
   ~CameraCalibrator() override;
-  virtual CameraCalibrationResult Calibrate(const CameraCalibrationProblem& problem) const = 0;
+  // A problem that cannot be posed (unknown camera model, image size unset,
+  // unpaired stereo views, a view whose point counts differ) is refused with a
+  // message, and DoCalibrate is not called. After a successful fit:
+  // per_view_rms_px and rms_px (plain, non-robust residuals), outlier_views
+  // (DoFindOutlierViews) and the summary message.
+  CameraCalibrationResult Calibrate(const CameraCalibrationProblem& problem) const;
+
+ private:
+  // Called with a well-posed problem. Sets ok, left (and right, T_right_left
+  // for stereo), T_cam_pattern (one per left view) and iterations; a message
+  // when it fails.
+  virtual CameraCalibrationResult DoCalibrate(const CameraCalibrationProblem& problem) const = 0;
+  // Indices into per_view_rms_px of the views to report as outliers. Default:
+  // over 3x the median and over 0.5 px.
+  virtual std::vector<int> DoFindOutlierViews(const std::vector<double>& per_view_rms_px) const;
 };
 
 }  // namespace vgrasp

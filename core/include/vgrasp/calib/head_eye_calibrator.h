@@ -11,6 +11,11 @@
 //   HeadEyeResult r = calib->Calibrate(samples, {});
 //   if (r.status != CalibrationStatus::kFailed) use(r.T_head_cam);
 //
+// A method implements the private DoCalibrate (Drake's non-virtual interface):
+// the public Calibrate checks the samples first (CheckHeadEyeSolvable) and
+// finishes every result the same way (FinishHeadEyeResult), so no method can
+// forget either.
+//
 // Eye-to-hand setups (camera fixed, pattern on the moving part) are expressed
 // in the same form by the dataset reader (see head_eye_dataset.h).
 #pragma once
@@ -68,7 +73,7 @@ struct HeadEyeResult {
   std::string method;
   Transform T_head_cam = Transform::Identity();
   Transform T_base_pattern = Transform::Identity();
-  // Filled by FinishHeadEyeResult (head_eye_diagnostics.h); every plugin calls it.
+  // Filled by Calibrate through FinishHeadEyeResult (head_eye_diagnostics.h).
   std::vector<HeadEyeSampleResidual> residuals;
   double rms_rotation_deg = 0;
   double rms_translation_mm = 0;
@@ -77,12 +82,33 @@ struct HeadEyeResult {
   std::vector<std::string> warnings;
 };
 
+// What a method computes; Calibrate derives the rest of HeadEyeResult from it.
+struct HeadEyeEstimate {
+  CalibrationStatus status = CalibrationStatus::kFailed;
+  std::string message;  // what happened (always set)
+  std::string method;
+  Transform T_head_cam = Transform::Identity();
+  // Set by methods that estimate it (refined); otherwise the chordal mean of
+  // the samples' T_base_pattern_i (MeanBasePattern).
+  std::optional<Transform> T_base_pattern;
+  std::vector<std::string> warnings;
+};
+
 class HeadEyeCalibrator : public Component {
  public:
   static constexpr const char* kKind = kind::kHeadEyeCalibrator;
   ~HeadEyeCalibrator() override;
-  virtual HeadEyeResult Calibrate(const std::vector<HeadEyeSample>& samples,
-                                  const HeadEyeOptions& options) const = 0;
+  // Samples that cannot be solved (CheckHeadEyeSolvable) give status kFailed
+  // with the reason, and DoCalibrate is not called. Otherwise the method's
+  // estimate, finished: T_base_pattern, residuals, rms and spread (unless the
+  // method failed).
+  HeadEyeResult Calibrate(const std::vector<HeadEyeSample>& samples,
+                          const HeadEyeOptions& options) const;
+
+ private:
+  // Called with solvable samples only.
+  virtual HeadEyeEstimate DoCalibrate(const std::vector<HeadEyeSample>& samples,
+                                      const HeadEyeOptions& options) const = 0;
 };
 
 }  // namespace vgrasp

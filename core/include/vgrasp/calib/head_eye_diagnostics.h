@@ -4,7 +4,7 @@
 // the stacked systems of eq. 20 and eq. 26), and which samples are outliers.
 // Units mm, rad inside; the report fields say deg/mm in their names.
 //
-//   CheckHeadEyeSolvable(samples, options);          // throws Error when hopeless
+//   if (!CheckHeadEyeSolvable(samples, options).solvable) ...;  // hopeless data
 //   HeadEyeDiagnostics d = DiagnoseHeadEyeData(samples, options);
 //   FinishHeadEyeResult(samples, &result);           // residuals + spread
 //   std::vector<int> bad = FindOutlierSamples(result.residuals);
@@ -61,11 +61,18 @@ HeadEyeDiagnostics DiagnoseHeadEyeData(const std::vector<HeadEyeSample>& samples
                                        const HeadEyeOptions& options,
                                        const HeadEyeCheckLimits& limits = {});
 
-// Throws Error(kDegenerate) for fewer than `min_samples` samples, and when
-// every usable motion has (nearly) the same rotation axis or no motion rotates
-// at all. Messages say what to change.
-void CheckHeadEyeSolvable(const std::vector<HeadEyeSample>& samples, const HeadEyeOptions& options,
-                          const HeadEyeCheckLimits& limits = {});
+// Whether the samples can be solved at all; an expected outcome, not an error
+// (a CLI turns it into exit code `degenerate`).
+struct [[nodiscard]] HeadEyeSolvability {
+  bool solvable = true;
+  std::string reason;  // when not solvable: what is wrong and what to change
+};
+
+// Not solvable with fewer than `min_samples` samples, when every usable motion
+// has (nearly) the same rotation axis, or when no motion rotates at all.
+HeadEyeSolvability CheckHeadEyeSolvable(const std::vector<HeadEyeSample>& samples,
+                                        const HeadEyeOptions& options,
+                                        const HeadEyeCheckLimits& limits = {});
 
 // Chordal mean of the samples' T_base_pattern_i for this T_head_cam (a second
 // pass drops samples whose residuals exceed 3x the median, so one bad sample
@@ -78,7 +85,8 @@ std::vector<HeadEyeSampleResidual> HeadEyeResiduals(const std::vector<HeadEyeSam
                                                     const Transform& T_base_pattern);
 
 // Sets result->T_base_pattern (MeanBasePattern unless keep_base_pattern),
-// residuals, rms values and spread_mm. Call after T_head_cam is known.
+// residuals, rms values and spread_mm. HeadEyeCalibrator::Calibrate calls it
+// for every method; call it yourself only for a T_head_cam from elsewhere.
 void FinishHeadEyeResult(const std::vector<HeadEyeSample>& samples, HeadEyeResult* result,
                          bool keep_base_pattern = false);
 
