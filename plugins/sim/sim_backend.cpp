@@ -7,7 +7,6 @@
 #include "vgrasp/io/resources.h"
 #include "vgrasp/io/yaml.h"
 #include "vgrasp/math/rotation.h"
-#include "vgrasp/math/split_mix64.h"
 
 namespace vgrasp::sim {
 namespace {
@@ -50,6 +49,13 @@ std::shared_ptr<const RayTable> CachedTable(const CameraModel& cam, int samples)
   std::shared_ptr<const RayTable> table = RayTable::BuildLazy(cam, samples);
   cache[key] = table;
   return table;
+}
+
+uint64_t SplitMixImpl(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
 }
 
 // A stable hash of a camera name (std::hash may differ between libraries).
@@ -97,7 +103,7 @@ SimBackend::SimBackend(SimScenario scenario, double pace) : scenario_(std::move(
 
 void SimBackend::Reset(uint64_t seed) {
   seed_ = seed;
-  rng_.seed(SplitMix64(seed));
+  rng_.seed(SplitMixImpl(seed));
   if (pace_ > 0) {
     clock_ = std::make_unique<PacedClock>(pace_);
   } else {
@@ -400,7 +406,7 @@ Image SimBackend::RenderFrame(const std::string& camera, const ImageRect& window
   uint64_t frames = 0;
   auto it = cameras_.find(camera);
   if (it != cameras_.end()) frames = it->second.frames;
-  opt.seed = SplitMix64(seed_ ^ NameHash(camera));
+  opt.seed = SplitMixImpl(seed_ ^ NameHash(camera));
   // The noise pattern follows the camera's capture slot (time / period), not the
   // number of frames rendered so far: skipping frames (inactive or unwanted
   // cameras, thinned rates) leaves every later frame as it would have been.
