@@ -23,7 +23,7 @@
 #include "vgrasp/plugin/param_schema.h"
 
 // Bumped whenever a public interface or the descriptor layout changes.
-#define VGRASP_PLUGIN_ABI_VERSION 2u  // 2: ParamSpec has range and list_size
+#define VGRASP_PLUGIN_ABI_VERSION 2u  // 2: ParamSpec range/list_size; calibrators Calibrate → DoCalibrate
 
 namespace vgrasp {
 
