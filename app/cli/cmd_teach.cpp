@@ -13,6 +13,7 @@
 
 #include "run_task.h"
 #include "subcommand.h"
+#include "vgrasp/control/task_target.h"
 #include "vgrasp/engine/frame_tree.h"
 #include "vgrasp/engine/safety_layer.h"
 #include "vgrasp/io/yaml.h"
@@ -51,15 +52,6 @@ Transform ValveFrame(const Transform& T_base_rect) {
   return MakeTransform(R, T_base_rect.translation());
 }
 
-Transform PoseParam(const Value& v) {
-  if (v.IsList()) return ReadTransform(v);
-  auto p = v.Has("p_mm") ? v.At("p_mm").AsDoubleList() : std::vector<double>{0, 0, 0};
-  auto r = v.Has("rpy_deg") ? v.At("rpy_deg").AsDoubleList() : std::vector<double>{0, 0, 0};
-  if (p.size() != 3 || r.size() != 3) v.Fail("expected {p_mm: [x, y, z], rpy_deg: [r, p, y]}");
-  return MakeTransform(RotZ(RadFromDeg(r[2])) * RotY(RadFromDeg(r[1])) * RotX(RadFromDeg(r[0])),
-                       Eigen::Vector3d(p[0], p[1], p[2]));
-}
-
 int RunTeach(const TeachOptions& opts, const Context& ctx) {
   LoadPlugins(ctx);
   Value scenario = LoadScenario(opts.scenario);
@@ -80,7 +72,11 @@ int RunTeach(const TeachOptions& opts, const Context& ctx) {
     throw Error(ExitCode::kConfig, "teach-by-showing needs a backend with ground truth (the simulator): backend '" +
                                        scenario.At("backend").At("name").AsString() + "' has none");
   const Value& task = scenario.At("task");
-  const Value& target = task.At("target");
+  const TaskTarget target = TaskTarget::FromValue(task.Find("target"));
+  for (int arm : setup.arms)
+    if (!target.T_valve_pregrasp[arm])
+      throw Error(ExitCode::kConfig, std::string("teach: task.target.pregrasp.") + kArmNames[arm] +
+                                         " is needed (the pose to show the hand to)", task.where());
   const StageSpec* coarse = FindStage(setup.stages, "coarse_align");
   const StageSpec* precise = FindStage(setup.stages, "precise_align");
   if (!precise) throw Error(ExitCode::kConfig, "the task has no precise_align stage: nothing to teach", {scenario.where().file});
@@ -126,7 +122,7 @@ int RunTeach(const TeachOptions& opts, const Context& ctx) {
       bool all = true;
       for (int arm : setup.arms) {
         const Transform T_base_hand = T_world_base.inverse() * truth_T(std::string("hand_") + kArmNames[arm]);
-        const Transform goal = T_base_valve * PoseParam(target.At("pregrasp").At(kArmNames[arm]));
+        const Transform goal = T_base_valve * *target.T_valve_pregrasp[arm];
         const PoseDifference d = ComparePoses(goal, T_base_hand);
         arm_done[arm] = d.translation_mm < 0.02 && d.rotation_rad < 2e-4;
         all = all && arm_done[arm];
@@ -144,7 +140,7 @@ int RunTeach(const TeachOptions& opts, const Context& ctx) {
       std::cerr << "t " << t << " base err " << p_star.head<2>().norm() << " mm " << yaw << " rad";
       for (int arm : setup.arms) {
         const Transform T_base_hand = T_world_base.inverse() * truth_T(std::string("hand_") + kArmNames[arm]);
-        const Transform goal = T_base_valve * PoseParam(target.At("pregrasp").At(kArmNames[arm]));
+        const Transform goal = T_base_valve * *target.T_valve_pregrasp[arm];
         const PoseDifference d = ComparePoses(goal, T_base_hand);
         std::cerr << " | " << kArmNames[arm] << " " << d.translation_mm << " mm " << DegFromRad(d.rotation_rad)
                   << " deg q " << obs.arms[arm].q.transpose();

@@ -70,17 +70,17 @@ Value Perturb(const Value& base, const TrialsOptions& o, uint64_t trial_seed, Va
   Value s = base;
   *what = Value::Map();
   // Valve pose.
-  if (const Value* pose = GetPath(s, {"world", "valve", "pose"}); pose && pose->IsMap() && pose->Has("xyz")) {
-    std::vector<double> xyz = pose->At("xyz").AsDoubleList();
+  if (const Value* pose = GetPath(s, {"world", "valve", "pose"}); pose && pose->IsMap() && pose->Has("p_mm")) {
+    std::vector<double> p_mm = pose->At("p_mm").AsDoubleList();
     std::vector<double> rpy = pose->Has("rpy_deg") ? pose->At("rpy_deg").AsDoubleList() : std::vector<double>{0, 0, 0};
-    xyz[0] += o.valve_xy_mm * u(rng);
-    xyz[1] += o.valve_xy_mm * u(rng);
+    p_mm[0] += o.valve_xy_mm * u(rng);
+    p_mm[1] += o.valve_xy_mm * u(rng);
     rpy[2] += o.valve_yaw_deg * u(rng);
     Value p = *pose;
-    p.Set("xyz", Numbers(xyz));
+    p.Set("p_mm", Numbers(p_mm));
     p.Set("rpy_deg", Numbers(rpy));
     SetPath(s, {"world", "valve", "pose"}, 0, p);
-    what->Set("valve_xyz", Numbers(xyz));
+    what->Set("valve_p_mm", Numbers(p_mm));
     what->Set("valve_rpy_deg", Numbers(rpy));
   }
   // Robot start pose.

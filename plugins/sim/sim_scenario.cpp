@@ -4,6 +4,7 @@
 
 #include "vgrasp/camera/rig_file.h"
 #include "vgrasp/camera/stereo_rig.h"
+#include "vgrasp/io/pose_value.h"
 #include "vgrasp/io/yaml.h"
 #include "vgrasp/math/rotation.h"
 
@@ -337,18 +338,6 @@ void ReadSim(const Value& doc, Reader& r, SimSpec& s) {
 }
 
 }  // namespace
-
-Transform ReadPose(const Value& v) {
-  if (v.IsList()) return ReadTransform(v);
-  if (!v.IsMap()) v.Fail("a pose is a 4x4 matrix or {xyz: [x, y, z], rpy_deg: [roll, pitch, yaw]}");
-  for (const auto& k : v.Keys())
-    if (k != "xyz" && k != "rpy_deg")
-      v.At(k).Fail("unknown pose key '" + k + "' (valid: xyz, rpy_deg)");
-  const Eigen::Vector3d p = v.Has("xyz") ? Vec3(v.At("xyz")) : Eigen::Vector3d::Zero();
-  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
-  if (v.Has("rpy_deg")) rpy = Vec3(v.At("rpy_deg")) * (M_PI / 180.0);
-  return MakeTransform(RotZ(rpy.z()) * RotY(rpy.y()) * RotX(rpy.x()), p);
-}
 
 SimScenario ParseSimScenario(const Value& doc) {
   SimScenario s;

@@ -130,8 +130,5 @@ struct SimScenario {
 
 // `doc` is the whole scenario. Camera models are created through the registry.
 SimScenario ParseSimScenario(const Value& doc);
-// A pose in a file: a 4x4 / 3x4 matrix, or {xyz: [x, y, z], rpy_deg: [r, p, y]}
-// with R = Rz(y)·Ry(p)·Rx(r).
-Transform ReadPose(const Value& v);
 
 }  // namespace vgrasp::sim

@@ -22,36 +22,6 @@
 
 namespace vgrasp::stages {
 
-ParamSchema GraspStage::Schema() {
-  ParamSchema s;
-  s.NumberList("approach_axis_in_hand", {0, 0, 1}, "direction the hand advances, in the hand frame")
-      .Number("advance_speed_mm_s", 15, "advance speed (mm/s)")
-      .Number("contact_force_n", 2.0, "force magnitude that counts as contact (N)")
-      .Number("max_advance_mm", 60, "fail when no contact after this travel (mm)")
-      .Number("close_timeout_s", 3.0, "fail when the gripper has not closed after this (s)")
-      .Number("turn_angle_deg", 90, "commanded valve rotation (deg) about the valve axis pointing out of its face "
-                                     "(towards the robot): positive = counter-clockwise as the robot sees it")
-      .Number("turn_rate_rad_s", 0.25, "valve turning speed (rad/s)")
-      .Number("force_gain_mm_s_per_n", 1.5, "admittance: hand velocity per newton of constraint force (mm/s/N)")
-      .Number("torque_gain_rad_s_per_nmm", 2e-4,
-              "admittance: hand angular velocity per N·mm of torque off the valve axis (rad/s per N·mm)")
-      .Number("turn_force_n", 15, "tangential force the turn may use; above it the hand yields along the tangent (N)")
-      .Bool("compliant", true, "admittance law (false: the first cut — compliance off the tangent only, no yield)")
-      .Bool("axis_from_hands", true,
-               "valve axis re-anchored on the hands' poses at the end of precise alignment via the taught "
-               "task.target.pregrasp (false: the head cameras' valve pose from coarse alignment)")
-      .Number("max_force_n", 60, "fail (safely) above this force magnitude (N): the safety abort");
-  return s;
-}
-
-namespace {
-Eigen::Vector3d Vec3Param(const Value& v) {
-  const auto d = v.AsDoubleList();
-  if (d.size() != 3) v.Fail("expected 3 numbers");
-  return Eigen::Vector3d(d[0], d[1], d[2]);
-}
-}  // namespace
-
 void GraspStage::Enter(StageContext& ctx) {
   mode_ = Mode::kAdvance;
   mode_start_s_ = ctx.time_s();
@@ -60,34 +30,25 @@ void GraspStage::Enter(StageContext& ctx) {
   for (int arm : ctx.arms()) start_p_[arm] = ctx.frames().T_base(std::string("hand_") + ArmName(arm)).translation();
   // The valve pose believed at the end of coarse alignment, carried through the
   // base's odometry (the base has not moved since).
-  if (ctx.poses().count("T_world_valve"))
-    T_base_valve_ = ctx.frames().T_base("world") * ctx.poses().at("T_world_valve");
+  StageBlackboard& board = ctx.blackboard();
+  if (board.T_world_valve)
+    T_base_valve_ = ctx.frames().T_base("world") * *board.T_world_valve;
   else
     throw Error(ExitCode::kConfig, "grasp: no valve pose (the grasp stage must follow coarse_align)");
   axis_source_ = "head cameras (coarse_align)";
-  if (p_.At("axis_from_hands").AsBool()) {
-    const Value* pregrasp = ctx.task().Find("target") ? ctx.task().At("target").Find("pregrasp") : nullptr;
+  if (o_.axis_from_hands) {
     std::vector<Transform> anchored;
     for (int arm : ctx.arms()) {
-      if (!pregrasp || !pregrasp->Find(ArmName(arm))) continue;
-      const Transform T_valve_hand = TransformParam(pregrasp->At(ArmName(arm)));
-      anchored.push_back(ctx.frames().T_base(std::string("hand_") + ArmName(arm)) * T_valve_hand.inverse());
+      const std::optional<Transform>& T_valve_hand = ctx.target().T_valve_pregrasp[arm];
+      if (!T_valve_hand) continue;
+      anchored.push_back(ctx.frames().T_base(std::string("hand_") + ArmName(arm)) * T_valve_hand->inverse());
     }
     if (!anchored.empty()) {
       T_base_valve_ = MeanTransform(anchored);
       axis_source_ = "hands (taught pre-grasp poses)";
     }
   }
-  ctx.memory().Set("grasp_axis_source", axis_source_);
-}
-
-GraspStage::TurnGains GraspStage::TurnGains::FromParams(const Value& p) {
-  TurnGains g;
-  g.force_gain = p.At("force_gain_mm_s_per_n").AsDouble();
-  g.torque_gain = p.At("torque_gain_rad_s_per_nmm").AsDouble();
-  g.turn_force_n = p.At("turn_force_n").AsDouble();
-  g.compliant = p.At("compliant").AsBool();
-  return g;
+  board.grasp_axis_source = axis_source_;
 }
 
 Twist GraspStage::TurnTwist(const Eigen::Vector3d& p_hand, const Eigen::Vector3d& F, const Eigen::Vector3d& tau,
@@ -119,14 +80,14 @@ StageOutput GraspStage::Step(StageContext& ctx, const Observation& obs) {
   StageOutput out;
   const double t = ctx.time_s();
   const FrameTree& frames = ctx.frames();
-  const Eigen::Vector3d axis_hand = Vec3Param(p_.At("approach_axis_in_hand")).normalized();
+  const Eigen::Vector3d axis_hand = o_.approach_axis_in_hand.normalized();
   double max_force = 0;
   for (int arm : ctx.arms()) {
     const double f = obs.arms[arm].wrench.head<3>().norm();
     max_force = std::max(max_force, f);
     ctx.errors().Set(std::string("force_") + ArmName(arm) + "_n", f);
   }
-  if (max_force > p_.At("max_force_n").AsDouble()) {
+  if (max_force > o_.max_force_n) {
     out.status = {StageState::kFailed, max_force, "force " + std::to_string(max_force) + " N above max_force_n"};
     return out;
   }
@@ -136,7 +97,7 @@ StageOutput GraspStage::Step(StageContext& ctx, const Observation& obs) {
       for (int arm : ctx.arms()) {
         const std::string name = ArmName(arm);
         const Transform& T_base_hand = frames.T_base("hand_" + name);
-        if (obs.arms[arm].wrench.head<3>().norm() >= p_.At("contact_force_n").AsDouble()) contact_[arm] = true;
+        if (obs.arms[arm].wrench.head<3>().norm() >= o_.contact_force_n) contact_[arm] = true;
         const double travel = (T_base_hand.translation() - start_p_[arm]).norm();
         ctx.errors().Set("advance_" + name + "_mm", travel);
         if (contact_[arm]) {
@@ -144,13 +105,13 @@ StageOutput GraspStage::Step(StageContext& ctx, const Observation& obs) {
           continue;
         }
         all = false;
-        if (travel > p_.At("max_advance_mm").AsDouble()) {
+        if (travel > o_.max_advance_mm) {
           out.status = {StageState::kFailed, travel, "no contact on the " + name + " hand after " +
                                                          std::to_string(static_cast<int>(travel)) + " mm"};
           return out;
         }
         Twist tw = Twist::Zero();
-        tw.head<3>() = p_.At("advance_speed_mm_s").AsDouble() * (T_base_hand.linear() * axis_hand);
+        tw.head<3>() = o_.advance_speed_mm_s * (T_base_hand.linear() * axis_hand);
         out.intent.hand_twist_in_base[arm] = tw;
       }
       if (all) {
@@ -170,20 +131,20 @@ StageOutput GraspStage::Step(StageContext& ctx, const Observation& obs) {
         mode_ = Mode::kTurn;
         mode_start_s_ = t;
         for (int arm : ctx.arms()) turn_start_p_[arm] = frames.T_base(std::string("hand_") + ArmName(arm)).translation();
-      } else if (t - mode_start_s_ > p_.At("close_timeout_s").AsDouble()) {
+      } else if (t - mode_start_s_ > o_.close_timeout_s) {
         out.status = {StageState::kFailed, 1, "gripper did not close"};
         return out;
       }
       break;
     }
     case Mode::kTurn: {
-      const double goal = RadFromDeg(p_.At("turn_angle_deg").AsDouble());
+      const double goal = RadFromDeg(o_.turn_angle_deg);
       const double dir = goal >= 0 ? 1.0 : -1.0;
       // The valve axis = the mark normal, pointing out of the face (towards the robot).
       const Eigen::Vector3d a = -T_base_valve_.linear().col(2);
       const Eigen::Vector3d c = T_base_valve_.translation();
-      const Value* centre = ctx.task().At("target").Find("axis_point_in_valve_mm");
-      const Eigen::Vector3d c_base = centre ? Eigen::Vector3d(T_base_valve_ * Vec3Param(*centre)) : c;
+      const std::optional<Eigen::Vector3d>& p_valve_axis = ctx.target().p_valve_axis;
+      const Eigen::Vector3d c_base = p_valve_axis ? Eigen::Vector3d(T_base_valve_ * *p_valve_axis) : c;
       // Turned angle from the hands' believed positions about the axis.
       double angle_sum = 0;
       int n = 0;
@@ -195,19 +156,19 @@ StageOutput GraspStage::Step(StageContext& ctx, const Observation& obs) {
       }
       turned_rad_ = n ? angle_sum / n : 0;
       ctx.errors().Set("turned_deg", DegFromRad(turned_rad_));
-      ctx.memory().Set("valve_turned_deg", DegFromRad(turned_rad_));
+      ctx.blackboard().valve_turned_deg = DegFromRad(turned_rad_);
       if (dir * turned_rad_ >= std::abs(goal)) {
         for (int arm : ctx.arms()) out.intent.gripper[arm] = GripperCommand::kHold;
         out.status = {StageState::kDone, 0, "valve turned " + std::to_string(DegFromRad(turned_rad_)).substr(0, 5) + " deg"};
         return out;
       }
-      const double w = dir * p_.At("turn_rate_rad_s").AsDouble();
+      const double w = dir * o_.turn_rate_rad_s;
       for (int arm : ctx.arms()) {
         const Transform& T_base_hand = frames.T_base(std::string("hand_") + ArmName(arm));
         const Eigen::Vector3d F = T_base_hand.linear() * obs.arms[arm].wrench.head<3>();  // on the hand, base
         const Eigen::Vector3d tau = T_base_hand.linear() * obs.arms[arm].wrench.tail<3>();
         out.intent.hand_twist_in_base[arm] =
-            TurnTwist(T_base_hand.translation(), F, tau, c_base, a, w, TurnGains::FromParams(p_));
+            TurnTwist(T_base_hand.translation(), F, tau, c_base, a, w, o_.turn);
         out.intent.gripper[arm] = GripperCommand::kClose;
       }
       out.status.error_norm = std::abs(goal) - dir * turned_rad_;

@@ -22,33 +22,6 @@
 
 namespace vgrasp::stages {
 
-ParamSchema PreciseAlignStage::Schema() {
-  ParamSchema s;
-  AddComponentParams(s, "detector", "color_marks", "detector of the green handle marks");
-  s.Map("f_star", "desired features per arm {left: {u, v, s, theta_rad}, right: ...} (default: task.f_star)")
-      .NumberList("gains", {1.5, 1.5, 1.2, 1.5}, "λ for (u, v, s, θ) (1/s)")
-      .Number("depth_mm", 150, "wrist camera to mark distance at f* (mm), scales pixel errors")
-      .Number("max_speed_mm_s", 40, "hand speed limit (mm/s)")
-      .Number("max_rot_rad_s", 0.3, "hand rotation speed limit (rad/s)")
-      .Number("tolerance_px", 1.0, "|u* − u| and |v* − v| below this (px)")
-      .Number("tolerance_s", 0.01, "|s/s* − 1| below this")
-      .Number("tolerance_rad", 0.005, "|θ* − θ| below this (rad)")
-      .Integer("hold_frames", 3, "consecutive fresh frames within tolerance to end")
-      .Number("min_area_px", 50, "smallest green blob accepted (px)")
-      .Number("lost_timeout_s", 1.0, "report the mark lost after this long unseen (s)")
-      .Bool("tilt_control", true,
-            "also servo the two rotations eq. 46 leaves open (the mark plane's normal in the wrist camera, to "
-            "f*.normal_in_cam); false = the chapter's 4-DOF law exactly")
-      .NumberList("green_size_mm", {80, 40}, "green mark size (width, height) for the pose estimator (mm)")
-      .Number("tilt_gain", 1.0, "λ_t of the tilt law ω = λ_t · (n* × n) (1/s)")
-      .Number("tilt_filter", 0.3, "weight of a new normal in the running estimate (0..1]")
-      .Number("tolerance_tilt_rad", 0.004, "angle between the filtered normal and n* below this (rad)");
-  AddComponentParams(s, "quad_detector", "rect_vertices",
-                     "detector of the green mark's vertices (tilt control; default params: detector_params)");
-  AddComponentParams(s, "estimator", "shape_constraint", "monocular pose estimator of the green mark (tilt control)");
-  return s;
-}
-
 Eigen::Vector4d PreciseAlignStage::FeatureError(const Eigen::Vector4d& f_star, const Eigen::Vector4d& f) {
   // eq. 45; θ is an axis (mod π).
   return Eigen::Vector4d(f_star[0] - f[0], f_star[1] - f[1], f[2] / f_star[2] - 1, WrapHalfTurn(f_star[3] - f[3]));
@@ -83,30 +56,29 @@ double PreciseAlignStage::TiltError(const Eigen::Vector3d& n_star, const Eigen::
 namespace {
 Eigen::Vector2d QuadCentre(const Quad& q) { return 0.25 * (q.corners[0] + q.corners[1] + q.corners[2] + q.corners[3]); }
 
-Eigen::Vector4d ReadFStar(const Value& v) {
+Eigen::Vector4d FStarOf(const Value& v) {
   return Eigen::Vector4d(v.At("u").AsDouble(), v.At("v").AsDouble(), v.At("s").AsDouble(), v.At("theta_rad").AsDouble());
 }
 }  // namespace
 
-void PreciseAlignStage::Enter(StageContext& ctx) {
-  wrist_ = {};
-  last_seen_s_ = {ctx.time_s(), ctx.time_s()};
-  ok_cycles_ = {0, 0};
-  last_twist_ = {};
-  normal_ = {};
-  p_mark_ = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  tilt_stamp_s_ = {-1, -1};
-  last_T_cam_mark_ = {};
-  const bool tilt = p_.At("tilt_control").AsBool();
-  const Value* fs = p_.Find("f_star");
-  if (!fs || !fs->IsMap() || fs->size() == 0) fs = ctx.task().Find("f_star");
+void PreciseAlignStage::Bind(StageContext& ctx) {
+  detector_ = &ctx.Detector(o_.detector);
+  if (!o_.tilt_control) return;
+  ComponentChoice quad = o_.quad_detector;
+  if (quad.params.size() == 0) quad.params = o_.detector.params;
+  quad_detector_ = &ctx.Detector(quad);
+  estimator_ = &ctx.Estimator(o_.estimator);
+}
+
+void PreciseAlignStage::ReadFStar(const StageContext& ctx) {
+  const Value* fs = o_.f_star.size() > 0 ? &o_.f_star : ctx.task().Find("f_star");
   if (!fs)
     throw Error(ExitCode::kConfig,
                 "precise_align: no desired features f*: give task.f_star (from `vgrasp teach`) or params.f_star");
   for (int arm : ctx.arms()) {
-    f_star_[arm] = ReadFStar(fs->At(ArmName(arm)));
+    f_star_[arm] = FStarOf(fs->At(ArmName(arm)));
     if (f_star_[arm][2] <= 0) fs->At(ArmName(arm)).At("s").Fail("f*.s must be > 0");
-    if (tilt) {
+    if (o_.tilt_control) {
       const Value* nv = fs->At(ArmName(arm)).Find("normal_in_cam");
       if (!nv)
         throw Error(ExitCode::kConfig,
@@ -122,25 +94,38 @@ void PreciseAlignStage::Enter(StageContext& ctx) {
   }
 }
 
+void PreciseAlignStage::Prepare(StageContext& ctx) {
+  Bind(ctx);
+  ReadFStar(ctx);
+}
+
+void PreciseAlignStage::Enter(StageContext& ctx) {
+  Bind(ctx);  // made in Prepare, cached by the context
+  wrist_ = {};
+  last_seen_s_ = {ctx.time_s(), ctx.time_s()};
+  ok_cycles_ = {0, 0};
+  last_twist_ = {};
+  normal_ = {};
+  p_mark_ = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  tilt_stamp_s_ = {-1, -1};
+  last_T_cam_mark_ = {};
+}
+
 StageOutput PreciseAlignStage::Step(StageContext& ctx, const Observation& obs) {
   StageOutput out;
   const double t = ctx.time_s();
-  FeatureDetector& det =
-      ctx.Detector(p_.At("detector").AsString(), ComponentParams(p_, "detector", Value::Map()));
-  const std::vector<double> g = p_.At("gains").AsDoubleList();
-  if (g.size() != 4) p_.At("gains").Fail("gains: expected 4 numbers (u, v, s, θ)");
-  const Eigen::Vector4d gains(g[0], g[1], g[2], g[3]);
-  const bool tilt = p_.At("tilt_control").AsBool();
+  const Eigen::Vector4d& gains = o_.gains;
+  const bool tilt = o_.tilt_control;
   bool all_ok = true;
   double worst = 0;
   for (int arm : ctx.arms()) {
     const std::string name = ArmName(arm);
     const std::string cam = "wrist_" + name;
-    Look(ctx, obs, cam, det, p_.At("min_area_px").AsDouble(), &wrist_[arm]);
+    Look(ctx, obs, cam, *detector_, o_.min_area_px, &wrist_[arm]);
     const Sighting& s = wrist_[arm];
     if (s.updated && s.blob) last_seen_s_[arm] = t;
     if (tilt && s.updated && s.blob) UpdateNormal(ctx, obs, arm);
-    if (t - last_seen_s_[arm] > p_.At("lost_timeout_s").AsDouble()) {
+    if (t - last_seen_s_[arm] > o_.lost_timeout_s) {
       out.status = {StageState::kLost, 1, "green mark lost in the " + cam + " camera"};
       out.intent = ControlIntent();
       return out;
@@ -157,7 +142,7 @@ StageOutput PreciseAlignStage::Step(StageContext& ctx, const Observation& obs) {
     ev.Set("e_v_px", e[1]);
     ev.Set("e_s", e[2]);
     ev.Set("e_theta_rad", e[3]);
-    const bool have_normal = tilt && normal_[arm] && t - tilt_stamp_s_[arm] <= p_.At("lost_timeout_s").AsDouble();
+    const bool have_normal = tilt && normal_[arm] && t - tilt_stamp_s_[arm] <= o_.lost_timeout_s;
     double e_tilt = 0;
     if (have_normal) {
       e_tilt = TiltError(n_star_[arm], *normal_[arm]);
@@ -165,32 +150,32 @@ StageOutput PreciseAlignStage::Step(StageContext& ctx, const Observation& obs) {
     }
     ctx.errors().Set(name, ev);
     worst = std::max(worst, std::max(std::abs(e[0]), std::abs(e[1])));
-    const bool ok = std::abs(e[0]) < p_.At("tolerance_px").AsDouble() &&
-                    std::abs(e[1]) < p_.At("tolerance_px").AsDouble() &&
-                    std::abs(e[2]) < p_.At("tolerance_s").AsDouble() &&
-                    std::abs(e[3]) < p_.At("tolerance_rad").AsDouble() &&
-                    (!tilt || (have_normal && e_tilt < p_.At("tolerance_tilt_rad").AsDouble()));
+    const bool ok = std::abs(e[0]) < o_.tolerance_px &&
+                    std::abs(e[1]) < o_.tolerance_px &&
+                    std::abs(e[2]) < o_.tolerance_s &&
+                    std::abs(e[3]) < o_.tolerance_rad &&
+                    (!tilt || (have_normal && e_tilt < o_.tolerance_tilt_rad));
     if (s.updated) ok_cycles_[arm] = ok ? ok_cycles_[arm] + 1 : 0;
-    if (ok_cycles_[arm] < p_.At("hold_frames").AsInt()) all_ok = false;
-    if (ok && ok_cycles_[arm] >= p_.At("hold_frames").AsInt()) {
+    if (ok_cycles_[arm] < o_.hold_frames) all_ok = false;
+    if (ok && ok_cycles_[arm] >= o_.hold_frames) {
       out.intent.hand_twist_in_base[arm] = Twist::Zero();
       continue;
     }
     // Depth from the area: Z ≈ Z* · sqrt(s*/s).
-    const double depth = p_.At("depth_mm").AsDouble() * std::sqrt(f_star_[arm][2] / std::max(1.0, f[2]));
+    const double depth = o_.depth_mm * std::sqrt(f_star_[arm][2] / std::max(1.0, f[2]));
     const Eigen::Vector4d K = ctx.model().camera(cam) ? ctx.model().camera(cam)->intrinsics()
                                                       : Eigen::Vector4d(500, 500, 0, 0);
     Twist cam_twist = CameraTwist(e, gains, depth, K[0], K[1]);
-    cam_twist[5] = std::clamp(cam_twist[5], -p_.At("max_rot_rad_s").AsDouble(), p_.At("max_rot_rad_s").AsDouble());
+    cam_twist[5] = std::clamp(cam_twist[5], -o_.max_rot_rad_s, o_.max_rot_rad_s);
     if (have_normal) {
       // Tilt law, rotating about the mark centre p (camera frame): a point fixed
       // in the world moves as ṗ = −v − ω × p, so v = p × ω keeps it in place.
-      Eigen::Vector3d w_tilt = TiltRate(n_star_[arm], *normal_[arm], p_.At("tilt_gain").AsDouble());
-      w_tilt = SaturateNorm(w_tilt, p_.At("max_rot_rad_s").AsDouble());
+      Eigen::Vector3d w_tilt = TiltRate(n_star_[arm], *normal_[arm], o_.tilt_gain);
+      w_tilt = SaturateNorm(w_tilt, o_.max_rot_rad_s);
       cam_twist.tail<3>() += w_tilt;
       cam_twist.head<3>() += p_mark_[arm].cross(w_tilt);
     }
-    cam_twist.head<3>() = SaturateNorm(Eigen::Vector3d(cam_twist.head<3>()), p_.At("max_speed_mm_s").AsDouble());
+    cam_twist.head<3>() = SaturateNorm(Eigen::Vector3d(cam_twist.head<3>()), o_.max_speed_mm_s);
     out.intent.hand_twist_in_base[arm] =
         HandTwistFromCameraTwist(ctx.frames().T_base("hand_" + name), ctx.model().T_hand_wrist[arm], cam_twist);
   }
@@ -208,10 +193,8 @@ void PreciseAlignStage::UpdateNormal(StageContext& ctx, const Observation& obs, 
   const CameraModel* model = ctx.model().camera(cam);
   auto it = obs.cameras.find(cam);
   if (!model || it == obs.cameras.end()) return;
-  const Value det_defaults = ComponentParams(p_, "detector", Value::Map());
-  FeatureDetector& qdet = ctx.Detector(p_.At("quad_detector").AsString(), ComponentParams(p_, "quad_detector", det_defaults));
-  const Features f = qdet.Detect(it->second.image, model);
-  Value fv = ctx.features().Find(cam) ? ctx.features().At(cam) : Value::Map();
+  const Features f = quad_detector_->Detect(it->second.image, model);
+  CameraFeatures& fv = ctx.features()[cam];
   // The quad of the mark the blob law servoes: nearest the blob centroid.
   // (The quad's centre, not its blob's centroid: the handle hides part of the blob.)
   const Eigen::Vector2d c = wrist_[arm].blob->centroid;
@@ -219,34 +202,28 @@ void PreciseAlignStage::UpdateNormal(StageContext& ctx, const Observation& obs, 
   for (const Quad& q : f.quads)
     if (!best || (QuadCentre(q) - c).norm() < (QuadCentre(*best) - c).norm()) best = &q;
   if (!best || (QuadCentre(*best) - c).norm() > 0.5 * std::sqrt(wrist_[arm].blob->area_px)) {
-    fv.Set("tilt_message", f.message.empty() ? std::string("no quad at the green blob") : f.message);
-    ctx.features().Set(cam, fv);
+    fv.tilt_message = f.message.empty() ? std::string("no quad at the green blob") : f.message;
     return;
   }
-  const std::vector<double> size = p_.At("green_size_mm").AsDoubleList();
-  if (size.size() != 2) p_.At("green_size_mm").Fail("green_size_mm: expected [width, height]");
   RectangleObservation ro;
-  ro.width_mm = size[0];
-  ro.height_mm = size[1];
+  ro.width_mm = o_.green_size_mm.x();
+  ro.height_mm = o_.green_size_mm.y();
   ro.left = model;
   ro.left_quad = *best;
   ro.prior_T_cam_rect = last_T_cam_mark_[arm];
-  const PoseEstimate pe =
-      ctx.Estimator(p_.At("estimator").AsString(), ComponentParams(p_, "estimator", Value::Map())).Estimate(ro);
+  const PoseEstimate pe = estimator_->Estimate(ro);
   if (!pe.ok) {
-    fv.Set("tilt_message", pe.message);
-    ctx.features().Set(cam, fv);
+    fv.tilt_message = pe.message;
     return;
   }
   last_T_cam_mark_[arm] = pe.T_cam_rect;
   const Eigen::Vector3d n = pe.T_cam_rect.linear().col(2);  // z: away from the camera, whatever the symmetry
-  const double alpha = normal_[arm] ? std::clamp(p_.At("tilt_filter").AsDouble(), 1e-3, 1.0) : 1.0;
+  const double alpha = normal_[arm] ? std::clamp(o_.tilt_filter, 1e-3, 1.0) : 1.0;
   normal_[arm] = Eigen::Vector3d(((1 - alpha) * (normal_[arm] ? *normal_[arm] : n) + alpha * n).normalized());
   p_mark_[arm] = (1 - alpha) * p_mark_[arm] + alpha * pe.T_cam_rect.translation();
   tilt_stamp_s_[arm] = ctx.time_s();
-  fv.Set("normal_in_cam", Vec3ToValue(*normal_[arm]));
-  fv.Set("p_mark_in_cam_mm", Vec3ToValue(p_mark_[arm]));
-  ctx.features().Set(cam, fv);
+  fv.normal_in_cam = *normal_[arm];
+  fv.p_mark_in_cam_mm = p_mark_[arm];
 }
 
 }  // namespace vgrasp::stages

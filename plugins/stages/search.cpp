@@ -9,26 +9,10 @@
 
 namespace vgrasp::stages {
 
-ParamSchema SearchStage::Schema() {
-  ParamSchema s;
-  AddComponentParams(s, "detector", "color_marks", "detector of the red mark (blobs)");
-  s.Number("min_area_px", 20, "smallest blob area that counts as a sighting (px)")
-      .Integer("confirm_frames", 2, "consecutive fresh stereo frames with the mark in both cameras")
-      .Number("scan_yaw_max_rad", 1.2, "head pan sweep half-range (rad)")
-      .Number("scan_rate_rad_s", 0.5, "head pan speed while scanning (rad/s)")
-      .NumberList("scan_tilts_rad", {0.0, -0.25, 0.2}, "head tilts, one sweep each (rad)")
-      .Number("turn_step_rad", 1.2, "body turn between sweeps (rad)")
-      .Number("turn_rate_rad_s", 0.4, "body turn speed (rad/s)")
-      .Number("neck_gain", 1.5, "head centring gain (1/s)")
-      .Number("neck_max_rate_rad_s", 0.8, "head centring speed limit (rad/s)")
-      .Number("assumed_depth_mm", 5000, "depth of a mark seen in one camera only, for centring (mm)")
-      .Number("lost_after_s", 1.0, "return to scanning when a sighting is not renewed for this long (s)")
-      .Integer("reject_after_pairs", 6, "stereo pairs with blobs but no mark-sized match before a red thing is ignored")
-      .Number("reject_cone_rad", 0.06, "ignored red things: blobs within this angle of one are skipped (rad)");
-  return s;
-}
+void SearchStage::Prepare(StageContext& ctx) { detector_ = &ctx.Detector(o_.detector); }
 
-void SearchStage::Enter(StageContext&) {
+void SearchStage::Enter(StageContext& ctx) {
+  detector_ = &ctx.Detector(o_.detector);  // made in Prepare, cached by the context
   mode_ = Mode::kScan;
   tilt_index_ = 0;
   direction_ = 1;
@@ -41,14 +25,6 @@ void SearchStage::Enter(StageContext&) {
 }
 
 namespace {
-double MarkArea(const StageContext& ctx) {
-  const Value* t = ctx.task().Find("target");
-  const Value* s = t ? t->Find("mark_size_mm") : nullptr;
-  if (!s) return 0;
-  const auto v = s->AsDoubleList();
-  return v.size() == 2 ? v[0] * v[1] : 0;
-}
-
 // Unit ray of a blob in world (for remembering rejected red things).
 Eigen::Vector3d RayInWorld(const StageContext& ctx, const std::string& cam, const Blob& b) {
   return ctx.frames().Get("world", cam).linear() * ctx.model().camera(cam)->Unproject(b.centroid).normalized();
@@ -57,11 +33,8 @@ Eigen::Vector3d RayInWorld(const StageContext& ctx, const std::string& cam, cons
 
 StageOutput SearchStage::Step(StageContext& ctx, const Observation& obs) {
   StageOutput out;
-  FeatureDetector& det =
-      ctx.Detector(p_.At("detector").AsString(), ComponentParams(p_, "detector", Value::Map()));
-  const double min_area = p_.At("min_area_px").AsDouble();
-  Look(ctx, obs, "head_left", det, min_area, &left_);
-  Look(ctx, obs, "head_right", det, min_area, &right_);
+  Look(ctx, obs, "head_left", *detector_, o_.min_area_px, &left_);
+  Look(ctx, obs, "head_right", *detector_, o_.min_area_px, &right_);
   const double t = ctx.time_s();
   // Drop blobs in the direction of red things already found not to be the mark.
   auto drop_rejected = [&](Sighting& s, const std::string& cam) {
@@ -70,7 +43,7 @@ StageOutput SearchStage::Step(StageContext& ctx, const Observation& obs) {
     for (const auto& b : s.blobs) {
       const Eigen::Vector3d r = RayInWorld(ctx, cam, b);
       bool rejected = false;
-      for (const auto& d : rejected_world_) rejected |= std::acos(std::clamp(r.dot(d), -1.0, 1.0)) < p_.At("reject_cone_rad").AsDouble();
+      for (const auto& d : rejected_world_) rejected |= std::acos(std::clamp(r.dot(d), -1.0, 1.0)) < o_.reject_cone_rad;
       if (!rejected) keep.push_back(b);
     }
     s.blobs = keep;
@@ -82,12 +55,12 @@ StageOutput SearchStage::Step(StageContext& ctx, const Observation& obs) {
   const bool fresh = left_.updated || right_.updated;
   if (fresh && (left_.blob || right_.blob)) last_seen_s_ = t;
   if (left_.updated && right_.updated) {
-    const auto mark = MatchStereoBlobs(ctx, left_, right_, MarkArea(ctx));
+    const auto mark = MatchStereoBlobs(ctx, left_, right_, ctx.target().mark_area_mm2());
     confirmed_ = mark ? confirmed_ + 1 : 0;
     if (mark) ctx.errors().Set("mark_area_mm2", mark->area_mm2);
     if (!mark && left_.blob && right_.blob) {
       // Seen by both but not mark-like: after a few pairs, ignore it and scan on.
-      if (++unmatched_pairs_ >= p_.At("reject_after_pairs").AsInt()) {
+      if (++unmatched_pairs_ >= o_.reject_after_pairs) {
         rejected_world_.push_back(RayInWorld(ctx, "head_left", *left_.blob));
         unmatched_pairs_ = 0;
         last_seen_s_ = -1;
@@ -98,20 +71,20 @@ StageOutput SearchStage::Step(StageContext& ctx, const Observation& obs) {
     }
   }
 
-  if (confirmed_ >= p_.At("confirm_frames").AsInt()) {
+  if (confirmed_ >= o_.confirm_frames) {
     out.status = {StageState::kDone, 0, "red mark found in both head cameras"};
-    ctx.memory().Set("search_found_s", t);
+    ctx.blackboard().search_found_s = t;
     return out;
   }
 
-  const bool seen_recently = last_seen_s_ >= 0 && t - last_seen_s_ <= p_.At("lost_after_s").AsDouble();
+  const bool seen_recently = last_seen_s_ >= 0 && t - last_seen_s_ <= o_.lost_after_s;
   if (seen_recently) mode_ = Mode::kCenter;
   else if (mode_ == Mode::kCenter) mode_ = Mode::kScan;
 
   const Eigen::Vector2d q = obs.neck_q;
-  const double neck_gain = p_.At("neck_gain").AsDouble(), neck_max = p_.At("neck_max_rate_rad_s").AsDouble();
-  const std::vector<double> tilts = p_.At("scan_tilts_rad").AsDoubleList();
-  const double yaw_max = p_.At("scan_yaw_max_rad").AsDouble();
+  const double neck_gain = o_.neck_gain, neck_max = o_.neck_max_rate_rad_s;
+  const std::vector<double>& tilts = o_.scan_tilts_rad;
+  const double yaw_max = o_.scan_yaw_max_rad;
   switch (mode_) {
     case Mode::kCenter: {
       // Look: centre the mark using its ray at an assumed depth (only the direction matters).
@@ -120,7 +93,7 @@ StageOutput SearchStage::Step(StageContext& ctx, const Observation& obs) {
       if (s.blob && ctx.frames().Has(cam)) {
         const Eigen::Vector3d ray = ctx.model().camera(cam)->Unproject(s.blob->centroid);
         const Eigen::Vector3d p_base =
-            ctx.frames().T_base(cam) * (ray.normalized() * p_.At("assumed_depth_mm").AsDouble());
+            ctx.frames().T_base(cam) * (ray.normalized() * o_.assumed_depth_mm);
         out.intent.neck_q_dot = NeckTrack(ctx.model(), q, p_base, neck_gain, neck_max);
       }
       ctx.errors().Set("mode", "center");
@@ -128,7 +101,7 @@ StageOutput SearchStage::Step(StageContext& ctx, const Observation& obs) {
     }
     case Mode::kScan: {
       const double tilt = tilts.empty() ? 0.0 : tilts[tilt_index_ % tilts.size()];
-      const double rate = p_.At("scan_rate_rad_s").AsDouble();
+      const double rate = o_.scan_rate_rad_s;
       out.intent.neck_q_dot.y() = std::clamp(neck_gain * (tilt - q.y()), -neck_max, neck_max);
       out.intent.neck_q_dot.x() = direction_ * rate;
       if (direction_ > 0 && q.x() >= yaw_max) {
@@ -137,7 +110,7 @@ StageOutput SearchStage::Step(StageContext& ctx, const Observation& obs) {
           reached_min_ = false;
           if (++tilt_index_ % std::max<size_t>(1, tilts.size()) == 0) {
             mode_ = Mode::kTurn;
-            turn_until_s_ = t + p_.At("turn_step_rad").AsDouble() / p_.At("turn_rate_rad_s").AsDouble();
+            turn_until_s_ = t + o_.turn_step_rad / o_.turn_rate_rad_s;
           }
         }
       } else if (direction_ < 0 && q.x() <= -yaw_max) {
@@ -149,7 +122,7 @@ StageOutput SearchStage::Step(StageContext& ctx, const Observation& obs) {
     }
     case Mode::kTurn: {
       // Move: turn the body with the head looking straight ahead.
-      out.intent.base_velocity.z() = p_.At("turn_rate_rad_s").AsDouble();
+      out.intent.base_velocity.z() = o_.turn_rate_rad_s;
       out.intent.neck_q_dot = (neck_gain * (Eigen::Vector2d(0, tilts.empty() ? 0.0 : tilts[0]) - q));
       out.intent.neck_q_dot = SaturateNorm(out.intent.neck_q_dot, neck_max);
       if (t >= turn_until_s_) {

@@ -5,21 +5,9 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "vgrasp/io/yaml.h"
 #include "vgrasp/math/rotation.h"
 
 namespace vgrasp::stages {
-
-void AddComponentParams(ParamSchema& s, const std::string& key, const std::string& default_name,
-                        const std::string& doc) {
-  s.String(key, default_name, doc + " (component name)");
-  s.Map(key + "_params", "parameters of " + key + " (default: the stage's own choice)");
-}
-
-Value ComponentParams(const Value& params, const std::string& key, const Value& defaults) {
-  const Value* p = params.Find(key + "_params");
-  return p && p->IsMap() ? *p : defaults;
-}
 
 std::optional<ImageRect> TrackingWindow(const ImageRect& box, const Eigen::Vector2d& motion_px, int width, int height) {
   if (box.empty() || width <= 0 || height <= 0) return std::nullopt;
@@ -71,9 +59,9 @@ void Look(StageContext& ctx, const Observation& obs, const std::string& camera, 
       last->stamp_s = it->second.stamp_s;
       last->next_window.reset();
       last->track_stamp_s = -1;
-      Value v = Value::Map();
-      v.Set("message", "detection cut by the tracking window; next frame whole");
-      ctx.features().Set(camera, v);
+      CameraFeatures cut;
+      cut.message = "detection cut by the tracking window; next frame whole";
+      ctx.features()[camera] = cut;
       request();
       return;
     }
@@ -120,19 +108,12 @@ void Look(StageContext& ctx, const Observation& obs, const std::string& camera, 
     last->next_window = TrackingWindow(box, motion, image.width, image.height);
   }
   request();
-  Value v = Value::Map();
-  if (last->blob) v.Set("blob", BlobToValue(*last->blob));
-  if (last->quad) {
-    Value corners = Value::List();
-    for (const auto& c : last->quad->corners) corners.Append(Value::List({Value(c.x()), Value(c.y())}));
-    v.Set("quad", corners);
-  }
-  if (!f.message.empty()) v.Set("message", f.message);
-  if (image.windowed()) {
-    const ImageRect w = image.ValidRect();
-    v.Set("window", Value::List({Value(int64_t(w.x)), Value(int64_t(w.y)), Value(int64_t(w.width)), Value(int64_t(w.height))}));
-  }
-  ctx.features().Set(camera, v);
+  CameraFeatures seen;
+  seen.blob = last->blob;
+  if (last->quad) seen.quad = last->quad->corners;
+  seen.message = f.message;
+  if (image.windowed()) seen.window = image.ValidRect();
+  ctx.features()[camera] = seen;
 }
 
 std::optional<Eigen::Vector3d> Triangulate(const CameraModel& left, const CameraModel& right,
@@ -233,16 +214,6 @@ Transform MeanTransform(const std::vector<Transform>& Ts) {
   return MakeTransform(qm.toRotationMatrix(), p / static_cast<double>(Ts.size()));
 }
 
-Transform TransformParam(const Value& v) {
-  if (v.IsList()) return ReadTransform(v);
-  std::vector<double> p = v.Has("p_mm") ? v.At("p_mm").AsDoubleList() : std::vector<double>{0, 0, 0};
-  std::vector<double> rpy = v.Has("rpy_deg") ? v.At("rpy_deg").AsDoubleList() : std::vector<double>{0, 0, 0};
-  if (p.size() != 3) v.At("p_mm").Fail("p_mm: expected 3 numbers");
-  if (rpy.size() != 3) v.At("rpy_deg").Fail("rpy_deg: expected 3 numbers");
-  const Eigen::Matrix3d R = RotZ(RadFromDeg(rpy[2])) * RotY(RadFromDeg(rpy[1])) * RotX(RadFromDeg(rpy[0]));
-  return MakeTransform(R, Eigen::Vector3d(p[0], p[1], p[2]));
-}
-
 Twist HandTwistFromCameraTwist(const Transform& T_base_hand, const Transform& T_hand_cam, const Twist& cam_twist) {
   const Transform T_base_cam = T_base_hand * T_hand_cam;
   const Eigen::Vector3d w = T_base_cam.linear() * cam_twist.tail<3>();
@@ -277,19 +248,6 @@ double WrapHalfTurn(double a) {
   a = std::fmod(a + M_PI / 2, M_PI);
   if (a <= 0) a += M_PI;
   return a - M_PI / 2;
-}
-
-Value BlobToValue(const Blob& b) {
-  Value v = Value::Map();
-  v.Set("u", b.centroid.x());
-  v.Set("v", b.centroid.y());
-  v.Set("area_px", b.area_px);
-  v.Set("angle_rad", b.angle_rad);
-  return v;
-}
-
-Value Vec3ToValue(const Eigen::Vector3d& v) {
-  return Value::List({Value(v.x()), Value(v.y()), Value(v.z())});
 }
 
 const char* ArmName(int arm) { return arm == 0 ? "left" : "right"; }

@@ -13,15 +13,9 @@
 #include "vgrasp/engine/stage_context.h"
 #include "vgrasp/math/rigid_transform.h"
 #include "vgrasp/perception/features.h"
-#include "vgrasp/plugin/param_schema.h"
+#include "vgrasp/plugin/options.h"
 
 namespace vgrasp::stages {
-
-// Adds the detector name/params pair to a schema: `<key>` (string) and `<key>_params` (map).
-void AddComponentParams(ParamSchema& s, const std::string& key, const std::string& default_name,
-                        const std::string& doc);
-// The component params map: `<key>_params` if given, else `defaults`.
-Value ComponentParams(const Value& params, const std::string& key, const Value& defaults);
 
 // Latest detection per camera, refreshed only when the camera delivers a fresh frame.
 struct Sighting {
@@ -55,7 +49,7 @@ constexpr double kWindowMaxFraction = 0.6;
 std::optional<ImageRect> TrackingWindow(const ImageRect& box, const Eigen::Vector2d& motion_px, int width, int height);
 
 // Runs `detector` on camera `name` when its frame is fresh. Reports features
-// into ctx.features()[name]. Returns the sighting (kept in `last`).
+// into ctx.features()[name] (replacing what an earlier call this cycle put there). Returns the sighting (kept in `last`).
 //
 // Tracking windows: every call requests the camera from the engine
 // (StageContext::RequestCamera) with `last->next_window`. After a detection the
@@ -104,10 +98,6 @@ Transform ValveFrameFromRect(const Transform& T_base_rect);
 // normalised quaternion mean (fine for samples a few degrees apart). Not empty.
 Transform MeanTransform(const std::vector<Transform>& Ts);
 
-// A transform parameter: 4x4 / 3x4 matrix, or {p_mm: [x,y,z], rpy_deg: [r,p,y]}
-// (R = Rz(y)·Ry(p)·Rx(r)).
-Transform TransformParam(const Value& v);
-
 // The hand twist (in base) that moves a camera rigidly attached to the hand with
 // the camera-frame twist [v; ω].
 Twist HandTwistFromCameraTwist(const Transform& T_base_hand, const Transform& T_hand_cam, const Twist& cam_twist);
@@ -125,8 +115,6 @@ V SaturateNorm(const V& v, double max_norm) {
 double WrapAngle(double a);       // to (−π, π]
 double WrapHalfTurn(double a);    // to (−π/2, π/2] (principal axes)
 
-Value BlobToValue(const Blob& b);
-Value Vec3ToValue(const Eigen::Vector3d& v);
 const char* ArmName(int arm);
 
 }  // namespace vgrasp::stages

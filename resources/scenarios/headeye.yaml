@@ -5,7 +5,7 @@
 # stays: eye-in-hand with the pattern fixed in the base frame.
 # Documented key by key in docs/formats.md, "Scenario file".
 # Units: mm, and radians unless a key ends in _deg. Poses: a 4x4 matrix (rows), or
-# {xyz: [x, y, z], rpy_deg: [roll, pitch, yaw]} with R = Rz(yaw) Ry(pitch) Rx(roll).
+# {p_mm: [x, y, z], rpy_deg: [roll, pitch, yaw]} with R = Rz(yaw) Ry(pitch) Rx(roll).
 units: mm
 seed: 1
 rig: rigs/chapter2007.yaml          # TRUE stereo rig (Shen et al. 2007, Tables 1 and 5)
@@ -110,11 +110,11 @@ world:
   walls: {color: [0.75, 0.76, 0.72], texture: noise, texture_scale: 900, texture_amplitude: 0.15}
   light: {direction: [-0.3, -0.8, 0.6], ambient: 0.35, diffuse: 0.65}
   valve:   # as in valve.yaml, out of view (to the robot's left, 4.7 m away)
-    pose: {xyz: [1500, 4500, 1000], rpy_deg: [90, 0, -18.43]}
+    pose: {p_mm: [1500, 4500, 1000], rpy_deg: [90, 0, -18.43]}
     mount: stand
   # The calibration board: a vertical board facing the robot (z toward it), its
   # long side (x, along cols) horizontal to the robot's left, y (along rows) down;
   # its centre ~1.1 m ahead of the head cameras at the neck's start pose. Board
   # frame at the first inner corner (docs/formats.md).
   boards:
-    - {name: board, pose: {xyz: [1200, -187, 1395], rpy_deg: [-90, 0, 90]}, rows: 6, cols: 9, square: 30, margin: 20}
+    - {name: board, pose: {p_mm: [1200, -187, 1395], rpy_deg: [-90, 0, 90]}, rows: 6, cols: 9, square: 30, margin: 20}

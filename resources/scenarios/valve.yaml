@@ -8,7 +8,7 @@
 # name whole), else `robot:`. Here the believed head-eye transform is the CAD value
 # and the true one is off by ~0.6 deg and ~3 mm, as after mounting a real head.
 # Units: mm, and radians unless a key ends in _deg. Poses: a 4x4 matrix (rows), or
-# {xyz: [x, y, z], rpy_deg: [roll, pitch, yaw]} with R = Rz(yaw) Ry(pitch) Rx(roll).
+# {p_mm: [x, y, z], rpy_deg: [roll, pitch, yaw]} with R = Rz(yaw) Ry(pitch) Rx(roll).
 units: mm
 seed: 1
 rig: rigs/chapter2007.yaml          # TRUE stereo rig (Shen et al. 2007, Tables 1 and 5)
@@ -123,7 +123,7 @@ world:
     # Hub centre; z = the valve axis out of its face, y up, x to the viewer's right.
     # A vertical valve whose face looks along heading h: rpy_deg [90, 0, h - 90].
     # Here it faces the robot's start (heading -108.43 deg), 4.74 m away.
-    pose: {xyz: [1500, 4500, 1000], rpy_deg: [90, 0, -18.43]}
+    pose: {p_mm: [1500, 4500, 1000], rpy_deg: [90, 0, -18.43]}
     mount: stand
     wheel_radius: 220
     mark_size: [100, 100]          # red mark width, height
@@ -143,19 +143,19 @@ world:
     grasp_stiffness: 10.0          # N / mm, a held handle is tied to the hand by this spring
     grasp_slip_distance: 40        # mm of stretch at which the grasp slips
   distractors:
-    - {name: crate, shape: box, pose: {xyz: [2700, 3900, 300], rpy_deg: [0, 0, 25]}, size: [600, 600, 600],
+    - {name: crate, shape: box, pose: {p_mm: [2700, 3900, 300], rpy_deg: [0, 0, 25]}, size: [600, 600, 600],
        color: [0.55, 0.38, 0.2], texture: noise, texture_scale: 120, texture_amplitude: 0.3}
-    - {name: red_box, shape: box, pose: {xyz: [-2500, 3000, 150], rpy_deg: [0, 0, 10]}, size: [400, 250, 300],
+    - {name: red_box, shape: box, pose: {p_mm: [-2500, 3000, 150], rpy_deg: [0, 0, 10]}, size: [400, 250, 300],
        color: [0.8, 0.15, 0.1]}
-    - {name: green_drum, shape: cylinder, pose: {xyz: [3200, 1200, 450]}, size: [240, 240, 900],
+    - {name: green_drum, shape: cylinder, pose: {p_mm: [3200, 1200, 450]}, size: [240, 240, 900],
        color: [0.15, 0.6, 0.2]}
-    - {name: blue_ball, shape: sphere, pose: {xyz: [-1500, -2500, 200]}, size: [400, 400, 400],
+    - {name: blue_ball, shape: sphere, pose: {p_mm: [-1500, -2500, 200]}, size: [400, 400, 400],
        color: [0.1, 0.2, 0.75]}
-    - {name: cabinet, shape: box, pose: {xyz: [4000, -1500, 900], rpy_deg: [0, 0, -15]}, size: [500, 900, 1800],
+    - {name: cabinet, shape: box, pose: {p_mm: [4000, -1500, 900], rpy_deg: [0, 0, -15]}, size: [500, 900, 1800],
        color: [0.6, 0.62, 0.66]}
   # Calibration boards (grid patterns) can be added, e.g. for head-eye calibration:
   # boards:
-  #   - {name: board, pose: {xyz: [1200, 0, 1300], rpy_deg: [0, -90, 0]}, rows: 6, cols: 9, square: 30, margin: 20}
+  #   - {name: board, pose: {p_mm: [1200, 0, 1300], rpy_deg: [0, -90, 0]}, rows: 6, cols: 9, square: 30, margin: 20}
   # (board frame at the first inner corner, x along cols, y along rows, z out of the face)
 
 # ---------------------------------------------------------------------------

@@ -63,7 +63,7 @@ TEST(SimulateRenderCli, Errors) {
   const std::string bad = dir / "bad.yaml";
   {
     std::ofstream f(bad);
-    f << "units: mm\nrig: rigs/chapter2007.yaml\nrobot: {}\nworld:\n  valve:\n    pose: {xyz: [0, 0]}\n";
+    f << "units: mm\nrig: rigs/chapter2007.yaml\nrobot: {}\nworld:\n  valve:\n    pose: {p_mm: [0, 0]}\n";
   }
   r = RunCli("simulate render --scenario " + bad + " --camera head_left --out " + dir / "z.png");
   EXPECT_EQ(r.exit_code, 3) << r.err;

@@ -432,7 +432,7 @@ TEST(SimScenario, ErrorsNameKeyAndLine) {
     EXPECT_NE(msg.find("rates must be positive"), std::string::npos) << msg;
   }
   // From a file: the message carries file and line.
-  const Value parsed = ParseYaml("units: mm\nrig: rigs/chapter2007.yaml\nrobot: {}\nworld:\n  valve:\n    pose: {xyz: [0, 0]}\n", "tiny.yaml");
+  const Value parsed = ParseYaml("units: mm\nrig: rigs/chapter2007.yaml\nrobot: {}\nworld:\n  valve:\n    pose: {p_mm: [0, 0]}\n", "tiny.yaml");
   try {
     ParseSimScenario(parsed);
     FAIL();
@@ -474,10 +474,10 @@ TEST(SimScenario, EveryErrorMessage) {
       {"world.valve.green_size", "[0, 10]", "green_size: [length, width]"},
       {"world.valve.mark_color", "[2, 0, 0]", "colour components must be in 0..1"},
       {"world.floor", "{texture: marble}", "texture must be solid, checker or noise"},
-      {"world.distractors", "[{shape: cone, pose: {xyz: [0, 0, 0]}, size: [1, 1, 1]}]", "shape must be box, cylinder or sphere"},
-      {"world.distractors", "[{shape: box, pose: {xyz: [0, 0, 0], rot: [1]}, size: [1, 1, 1]}]", "unknown pose key 'rot'"},
-      {"world.distractors", "[{shape: box, pose: 5, size: [1, 1, 1]}]", "a pose is a 4x4 matrix or {xyz"},
-      {"world.boards", "[{pose: {xyz: [0, 0, 0]}, rows: 1}]", "a board needs rows, cols >= 2"},
+      {"world.distractors", "[{shape: cone, pose: {p_mm: [0, 0, 0]}, size: [1, 1, 1]}]", "shape must be box, cylinder or sphere"},
+      {"world.distractors", "[{shape: box, pose: {p_mm: [0, 0, 0], rot: [1]}, size: [1, 1, 1]}]", "unknown pose key 'rot'"},
+      {"world.distractors", "[{shape: box, pose: 5, size: [1, 1, 1]}]", "a pose is a 4x4 matrix or {p_mm"},
+      {"world.boards", "[{pose: {p_mm: [0, 0, 0]}, rows: 1}]", "a board needs rows, cols >= 2"},
       {"sim.physics_substeps", "0", "physics_substeps must be >= 1"},
       {"sim.cameras", "[head_left, nose]", "unknown camera 'nose'"},
       {"sim.render.antialias_samples", "3", "antialias_samples must be 1, 4, 8 or 16"},
@@ -513,7 +513,7 @@ TEST(SimScenario, BoardsAreRenderedAsCheckerboards) {
   LoadPluginsOrSkip();
   Value doc = NearValve(3000, true);
   Value world = doc.At("world");
-  world.Set("boards", ParseYaml("- {name: board, pose: {xyz: [0, 0, 0]}, rows: 6, cols: 9, square: 30}\n"));
+  world.Set("boards", ParseYaml("- {name: board, pose: {p_mm: [0, 0, 0]}, rows: 6, cols: 9, square: 30}\n"));
   doc.Set("world", world);
   SimBackend probe(ParseSimScenario(doc), 0);
   // Put the board 800 mm in front of the left head camera, facing it.

@@ -324,10 +324,10 @@ TEST(SimulateHeadEyeCli, BoardOutOfView) {
   TempDir dir;
   // The headeye scenario with the board moved behind the robot.
   std::string text = Bytes(std::string(VGRASP_SOURCE_DIR) + "/resources/scenarios/headeye.yaml");
-  const std::string from = "xyz: [1200, -187, 1395]";
+  const std::string from = "p_mm: [1200, -187, 1395]";
   const size_t at = text.find(from);
   ASSERT_NE(at, std::string::npos);
-  text.replace(at, from.size(), "xyz: [-1200, -187, 1395]");
+  text.replace(at, from.size(), "p_mm: [-1200, -187, 1395]");
   std::ofstream(dir / "behind.yaml") << text;
   const CliResult r = RunCli(Simulate("--motions 2 --scenario " + dir / "behind.yaml" + " --out " + dir / "x"));
   EXPECT_EQ(r.exit_code, 5);

@@ -5,3 +5,6 @@ vgrasp_add_test(stages_controllers_test SOURCES stage_controllers_test.cpp
   ${_stages_dir}/stage_common.cpp ${_stages_dir}/precise_align.cpp ${_stages_dir}/grasp.cpp)
 target_include_directories(stages_controllers_test PRIVATE "${_stages_dir}")
 add_dependencies(stages_controllers_test stages)
+vgrasp_add_test(stages_setup_test SOURCES stage_setup_test.cpp)
+target_include_directories(stages_setup_test PRIVATE "${_stages_dir}")
+add_dependencies(stages_setup_test vgrasp stages sim perception camera_models)

@@ -318,7 +318,7 @@ TEST(CoarseAlignStage, BodyThenArmsConvergeToThePreGraspPoses) {
     EXPECT_LT(d.translation_mm, 2.5) << arm;
     EXPECT_LT(d.rotation_rad, 0.012) << arm;
   }
-  ASSERT_TRUE(h.ctx().poses().count("T_world_valve"));
+  ASSERT_TRUE(h.ctx().blackboard().T_world_valve.has_value());
 }
 
 TEST(CoarseAlignStage, EndsEarlyWhenTheWristCameraSeesTheGreenMark) {
@@ -356,7 +356,7 @@ struct GraspFixture {
       : h("grasp", Params(params)) {
     T_base_valve = MarkFacingRobot({700, 0, -100});
     h.SetTask(ValveTask());
-    h.ctx().poses()["T_world_valve"] = T_base_valve;  // base at the world origin
+    h.ctx().blackboard().T_world_valve = T_base_valve;  // base at the world origin
     for (int arm = 0; arm < 2; ++arm)
       h.hands()[arm] = T_base_valve * MakeTransform(Eigen::Matrix3d::Identity(), {arm == 0 ? -150.0 : 150.0, 0, -150});
     const Transform Tv = T_base_valve;
@@ -433,7 +433,7 @@ struct CompliantGraspFixture {
   CompliantGraspFixture(const std::string& params, const Transform& believed_error) : h("grasp", Params(params)) {
     valve->T_base_valve = MarkFacingRobot({700, 0, -100});
     h.SetTask(ValveTask());
-    h.ctx().poses()["T_world_valve"] = valve->T_base_valve * believed_error;  // base at the world origin
+    h.ctx().blackboard().T_world_valve = valve->T_base_valve * believed_error;  // base at the world origin
     for (int arm = 0; arm < 2; ++arm) {
       // Precise alignment put each hand at its taught pose relative to the TRUE valve.
       h.hands()[arm] = valve->T_base_valve * MakeTransform(Eigen::Matrix3d::Identity(), {arm == 0 ? -150.0 : 150.0, 0, -150});
@@ -507,7 +507,7 @@ TEST(GraspStage, AxisFromTheHandsRemovesTheHeadCameraError) {
   // Only the valve's friction: (800 + 3000·0.25) N·mm shared by two hands at
   // 150 mm ≈ 5 N each, plus the spring's lag behind the start of the turn.
   EXPECT_LT(fx.valve->max_force, 10);
-  EXPECT_EQ(fx.h.ctx().memory().GetString("grasp_axis_source", ""), "hands (taught pre-grasp poses)");
+  EXPECT_EQ(fx.h.ctx().blackboard().grasp_axis_source.value_or(""), "hands (taught pre-grasp poses)");
 }
 
 TEST(GraspStage, FailsWithoutContact) {

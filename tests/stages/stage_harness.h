@@ -206,7 +206,8 @@ class StageHarness {
 
   void Enter() {
     Refresh();
-    ctx_.EnterStage("test", Value::Map(), t_);
+    ctx_.EnterStage("test", t_);
+    stage_->Prepare(ctx_);  // the engine's set-up step (task and arms are final here)
     stage_->Enter(ctx_);
   }
 

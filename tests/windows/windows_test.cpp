@@ -446,13 +446,9 @@ TEST(EngineWindows, ScenarioKeyAndItsErrors) {
 struct TelemetryLog : EventSubscriber {
   void OnEvent(const Event& e) override {
     if (e.type != EventType::kTelemetry || !e.telemetry) return;
-    Value f = Value::Map();
-    for (const auto& [cam, v] : e.telemetry->features.entries()) {
-      Value c = Value::Map();
-      for (const auto& [k, x] : v.entries())
-        if (k != "window") c.Set(k, x);
-      f.Set(cam, c);
-    }
+    FeatureReport report = e.telemetry->features;
+    for (auto& [cam, c] : report) c.window.reset();
+    const Value f = FeaturesToValue(report);
     const Command& c = e.telemetry->command;
     lines.push_back(e.telemetry->stage + " " + ToJson(f) + " " + ToJson(e.telemetry->errors) + " " +
                     std::to_string(c.base_velocity.x()) + " " + std::to_string(c.base_velocity.z()) + " " +

@@ -42,11 +42,8 @@ class EngineSession::Subscriber : public EventSubscriber {
     snap.safety_flags = t.safety_flags;
     // Reproject the believed mark into the head cameras (the operator sees at a
     // glance whether the estimate sits on the red square).
-    if (t.frames.Has("valve")) {
-      std::vector<double> size = {100, 100};
-      if (const Value* target = s_->task_.Find("target"))
-        if (const Value* ms = target->Find("mark_size_mm")) size = ms->AsDoubleList();
-      const double hx = 0.5 * size.at(0), hy = 0.5 * size.at(1);
+    if (const auto& size = s_->engine_->target().mark_size_mm; size && t.frames.Has("valve")) {
+      const double hx = 0.5 * size->x(), hy = 0.5 * size->y();
       for (const char* cam : {"head_left", "head_right"}) {
         const CameraModel* model = s_->engine_->model().camera(cam);
         if (!model || !t.frames.Has(cam)) continue;

@@ -321,7 +321,7 @@ void MainWindow::ApplyEvent(const SessionEvent& e) {
     case EventType::kStageEntered:
       current_stage_ = e.stage;
       refocus_ = true;
-      last_features_ = Value::Map();
+      last_features_.clear();
       stages_->SetState(e.stage, "active");
       stages_->SetLastTransition(QString::fromStdString("entered " + e.stage + " (" + e.message + ")"));
       Log(QString::fromStdString("stage " + e.stage + " entered: " + e.message), e.time_s);
@@ -366,21 +366,22 @@ void MainWindow::ApplySnapshot(const Snapshot& snap) {
     const std::string cam = view->name().toStdString();
     // Features arrive only on cycles that processed a new frame: keep the last
     // ones per camera until the stage changes.
-    if (const Value* fresh = snap.features.Find(cam)) last_features_.Set(cam, *fresh);
-    if (const Value* f = last_features_.Find(cam)) {
-      if (const Value* quad = f->Find("quad")) {
+    if (auto fresh = snap.features.find(cam); fresh != snap.features.end()) last_features_[cam] = fresh->second;
+    if (auto seen = last_features_.find(cam); seen != last_features_.end()) {
+      const CameraFeatures& f = seen->second;
+      if (f.quad) {
         Overlay::Polygon poly;
-        for (const Value& c : quad->items()) poly.points.emplace_back(c[0].AsDouble(), c[1].AsDouble());
+        for (const Eigen::Vector2d& c : *f.quad) poly.points.emplace_back(c.x(), c.y());
         poly.color = QColor(0, 255, 255);
         poly.vertices = true;
         ov.polygons.push_back(poly);
       }
-      if (const Value* blob = f->Find("blob")) {
+      if (f.blob) {
         Overlay::Marker m;
-        m.at = QPointF(blob->At("u").AsDouble(), blob->At("v").AsDouble());
+        m.at = QPointF(f.blob->centroid.x(), f.blob->centroid.y());
         m.color = QColor(255, 255, 0);
-        m.angle_rad = blob->GetDouble("angle_rad", 0);
-        m.axis_len_px = std::sqrt(std::max(0.0, blob->GetDouble("area_px", 0))) * 0.7;
+        m.angle_rad = f.blob->angle_rad;
+        m.axis_len_px = std::sqrt(std::max(0.0, f.blob->area_px)) * 0.7;
         ov.markers.push_back(m);
       }
     }
@@ -579,7 +580,7 @@ void MainWindow::ShowReplayIndex(int index) {
     snap.error_norm = tel->GetDouble("error_norm", 0);
     if (const Value* frames = tel->Find("T_base"))
       for (const auto& [name, f] : frames->entries()) snap.T_base[name] = TransformFromValue(f);
-    if (const Value* f = tel->Find("features")) snap.features = *f;
+    if (const Value* f = tel->Find("features")) snap.features = FeaturesFromValue(*f);
   }
   for (int i = index; i >= 0; --i) {
     const Value* frames = replay_[i].Find("frames");

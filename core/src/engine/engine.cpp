@@ -146,6 +146,7 @@ Engine::Engine(Setup setup)
   context_.SetArms(arms_);
   context_.SetTask(setup.task);
   context_.SetCameraWindows(camera_windows_);
+  for (auto& c : controllers_) c->Prepare(context_);
   backend_->Reset(seed_);
   // Frames on demand: the very first observation already serves the first stage only.
   if (camera_windows_ && !controllers_.empty()) backend_->SetActiveCameras(controllers_.front()->RequiredCameras());
@@ -238,7 +239,7 @@ void Engine::SendCameraHints(const Observation& obs, const StageSpec& spec, bool
 
 void Engine::EnterCurrentStage(const std::string& why) {
   const StageSpec& spec = scheduler_->current();
-  context_.EnterStage(spec.name, spec.params, last_obs_.time_s);
+  context_.EnterStage(spec.name, last_obs_.time_s);
   Event e;
   e.type = EventType::kStageEntered;
   e.time_s = last_obs_.time_s;
@@ -421,17 +422,10 @@ bool Engine::Cycle() {
   tel.command = safe;
   tel.safety_flags = flags;
   tel.frames = context_.frames();
-  // What the stages currently believe about the target (e.g. "T_base_valve" or
-  // "T_world_valve" in the run's memory) goes into the telemetry frame tree as
-  // that frame ("valve"), so displays can show it beside the simulator's truth.
-  for (const auto& [name, T] : context_.poses()) {
-    if (name.rfind("T_base_", 0) == 0) {
-      tel.frames.Set(name.substr(7), T);
-    } else if (name.rfind("T_world_", 0) == 0 && tel.frames.Has("world")) {
-      const std::string frame = name.substr(8);
-      if (!context_.poses().count("T_base_" + frame)) tel.frames.Set(frame, tel.frames.T_base("world") * T);
-    }
-  }
+  // What the stages believe about the target (the blackboard's valve pose) goes
+  // into the telemetry frame tree as that frame, beside the simulator's truth.
+  const auto T_base_world = tel.frames.Has("world") ? std::optional(tel.frames.T_base("world")) : std::nullopt;
+  for (const auto& [name, T] : context_.blackboard().BelievedFrames(T_base_world)) tel.frames.Set(name, T);
   tel.features = context_.features();
   tel.errors = context_.errors();
   try {

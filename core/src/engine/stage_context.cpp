@@ -96,9 +96,14 @@ void StageContext::BeginCycle(const FrameTree& frames, double time_s, double dt_
   frames_ = frames;
   time_s_ = time_s;
   dt_s_ = dt_s;
-  features_ = Value::Map();
+  features_.clear();
   errors_ = Value::Map();
   camera_requests_.clear();
+}
+
+void StageContext::SetTask(Value task) {
+  target_ = TaskTarget::FromValue(task.Find("target"));
+  task_ = std::move(task);
 }
 
 void StageContext::RequestCamera(const std::string& camera, const std::optional<ImageRect>& window,
@@ -114,17 +119,15 @@ void StageContext::RequestCamera(const std::string& camera, const std::optional<
   r.target_seen = r.target_seen || target_seen;
 }
 
-void StageContext::EnterStage(const std::string& name, const Value& params, double time_s) {
+void StageContext::EnterStage(const std::string& name, double time_s) {
   stage_name_ = name;
-  params_ = params;
   stage_start_s_ = time_s;
   time_s_ = time_s;
 }
 
 void StageContext::ResetRun() {
-  memory_ = Value::Map();
-  poses_.clear();
-  features_ = Value::Map();
+  blackboard_ = StageBlackboard();
+  features_.clear();
   errors_ = Value::Map();
   camera_requests_.clear();
   stage_name_.clear();

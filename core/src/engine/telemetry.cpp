@@ -79,7 +79,7 @@ Value TelemetryToValue(const Telemetry& t) {
     frames.Set(name, f);
   }
   v.Set("T_base", frames);
-  v.Set("features", t.features);
+  v.Set("features", FeaturesToValue(t.features));
   v.Set("errors", t.errors);
   v.Set("command", CommandToValue(t.command));
   v.Set("safety_flags", static_cast<int64_t>(t.safety_flags));

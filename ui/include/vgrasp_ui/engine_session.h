@@ -36,7 +36,7 @@ struct Snapshot {
   std::map<std::string, Transform> T_base;        // believed frames (pose in base)
   std::map<std::string, Transform> T_world_true;  // simulator truth (may be empty)
   std::map<std::string, double> truth_scalars;
-  Value features = Value::Map();
+  FeatureReport features;
   Value errors = Value::Map();
   Command command;
   uint32_t safety_flags = 0;

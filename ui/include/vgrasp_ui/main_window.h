@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "vgrasp/engine/stage_features.h"
 #include "vgrasp/io/value.h"
 
 class QComboBox;
@@ -120,7 +121,7 @@ class MainWindow : public QMainWindow {
   int polls_ = 0;
   int slow_polls_ = 0;
   std::set<std::string> reprojected_cameras_;
-  Value last_features_ = Value::Map();  // per camera, until the stage changes  // frame robot + valve at the next snapshot
+  FeatureReport last_features_;  // per camera, until the stage changes  // frame robot + valve at the next snapshot
 };
 
 }  // namespace vgrasp::ui

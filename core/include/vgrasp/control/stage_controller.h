@@ -1,12 +1,16 @@
 // vgrasp::StageController — the `stage_controller` component kind: one stage of
 // the approach-to-grasp task (chapter §5). Each cycle it gets the observation
 // and the frame tree (believed values), and returns an intent plus its status.
-// The engine calls Enter() when the stage becomes current (also again after a
-// fallback), then Step() once per control cycle until the status leaves kRunning.
+// Lifecycle: the constructor parses the stage's options (task.stages[i].params,
+// an XxxOptions struct of vgrasp/plugin/options.h); the engine then calls
+// Prepare() once at set-up, before the robot moves, where the stage creates its
+// perception components and checks what it needs from the task (target, f*); so
+// every configuration error is an Error(kConfig) before the first command.
+// Enter() runs when the stage becomes current (also again after a fallback),
+// then Step() once per control cycle until the status leaves kRunning.
 // kLost means "the target went out of sight": the scheduler applies the stage's
 // fallback. A controller never talks to the robot: it returns an intent, which
 // the engine resolves through the believed kinematics and the safety layer clamps.
-// Parameters (gains, thresholds) come from the scenario's task.stages[i].params.
 #pragma once
 
 #include <Eigen/Core>
@@ -51,6 +55,9 @@ class StageController : public Component {
  public:
   static constexpr const char* kKind = kind::kStageController;
   ~StageController() override;
+  // Once, at engine set-up (the context has the model, task and arms). Throws
+  // Error(kConfig/kPlugin) for what the stage cannot run with. Default: nothing.
+  virtual void Prepare(StageContext& /*context*/) {}
   virtual void Enter(StageContext& context) = 0;
   virtual StageOutput Step(StageContext& context, const Observation& obs) = 0;
   // Cameras this stage reads ("head_left", "wrist_right", ...; empty = all). The

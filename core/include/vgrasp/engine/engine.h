@@ -90,6 +90,8 @@ class Engine {
   EventBus& bus() { return bus_; }
   RobotBackend& backend() { return *backend_; }
   const RobotModel& model() const { return model_; }
+  // The scenario's task.target, parsed and validated once at set-up.
+  const TaskTarget& target() const { return context_.target(); }
   const Scheduler& scheduler() const { return *scheduler_; }
   EngineState state() const { return state_.load(); }
   double control_period_s() const { return period_s_; }

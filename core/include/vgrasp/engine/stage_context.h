@@ -1,10 +1,12 @@
 // vgrasp::StageContext — what a stage controller sees each cycle besides the
 // observation: the believed frame tree, the believed robot model (cameras, chains),
-// its own parameters from the scenario, perception components created by name,
-// a memory shared between stages (e.g. the target pose found in coarse alignment),
-// and a place to report features and errors for telemetry.
+// the task's typed target (TaskTarget, validated at set-up), perception components
+// created by name, the blackboard the stages hand data on with (e.g. the valve
+// pose found in coarse alignment), and a place to report features and errors for
+// telemetry. A stage's own parameters are its options struct, parsed in its
+// constructor (vgrasp/plugin/options.h).
 //
-//   void MyStage::Enter(StageContext& ctx) { det_ = &ctx.Detector("color_marks", ctx.params().At("detector")); }
+//   void MyStage::Prepare(StageContext& ctx) { det_ = &ctx.Detector(options_.detector); }
 //   StageOutput MyStage::Step(StageContext& ctx, const Observation& obs) {
 //     Features f = det_->Detect(obs.cameras.at("head_left").image, ctx.model().camera("head_left"));
 //     ctx.errors().Set("e_u_px", ...);
@@ -19,13 +21,17 @@
 #include <string>
 #include <vector>
 
+#include "vgrasp/control/stage_blackboard.h"
+#include "vgrasp/control/task_target.h"
 #include "vgrasp/engine/frame_tree.h"
 #include "vgrasp/engine/robot_model.h"
+#include "vgrasp/engine/stage_features.h"
 #include "vgrasp/image.h"
 #include "vgrasp/io/value.h"
 #include "vgrasp/perception/feature_detector.h"
 #include "vgrasp/perception/pose_estimator.h"
 #include "vgrasp/plugin/component.h"
+#include "vgrasp/plugin/options.h"
 
 namespace vgrasp {
 
@@ -55,10 +61,10 @@ class StageContext {
   // Refreshed by the engine before each Step().
   const RobotModel& model() const { return *model_; }
   const FrameTree& frames() const { return frames_; }
-  const Value& params() const { return params_; }
-  // The scenario's whole `task:` map (e.g. `task.target`, the believed model of
-  // the valve that several stages share).
+  // The scenario's whole `task:` map (e.g. `task.f_star`), and its target, the
+  // believed model of the valve that several stages share (parsed by SetTask).
   const Value& task() const { return task_; }
+  const TaskTarget& target() const { return target_; }
   double dt_s() const { return dt_s_; }
   double time_s() const { return time_s_; }
   double time_in_stage_s() const { return time_s_ - stage_start_s_; }
@@ -70,15 +76,18 @@ class StageContext {
   // Throws Error(kPlugin/kConfig) from the registry when the name is unknown.
   FeatureDetector& Detector(const std::string& name, const Value& params = Value::Map());
   PoseEstimator& Estimator(const std::string& name, const Value& params = Value::Map());
+  FeatureDetector& Detector(const ComponentChoice& c) { return Detector(c.name, c.params); }
+  PoseEstimator& Estimator(const ComponentChoice& c) { return Estimator(c.name, c.params); }
 
-  // Shared between stages for the whole run (cleared by Reset).
-  Value& memory() { return memory_; }
-  std::map<std::string, Transform>& poses() { return poses_; }  // e.g. "T_base_rect"
+  // Shared between stages for the whole run (cleared by ResetRun).
+  StageBlackboard& blackboard() { return blackboard_; }
+  const StageBlackboard& blackboard() const { return blackboard_; }
   // Frames a stage wants to show (added to the telemetry frame tree): T_base_x.
   void PublishFrame(const std::string& name, const Transform& T_base_frame);
 
   // This cycle's report (cleared before each Step()).
-  Value& features() { return features_; }
+  FeatureReport& features() { return features_; }
+  const FeatureReport& features() const { return features_; }
   Value& errors() { return errors_; }
 
   // Tracking windows (perception.camera_windows): a stage that reads a camera
@@ -98,9 +107,10 @@ class StageContext {
 
   // --- engine side ---
   void BeginCycle(const FrameTree& frames, double time_s, double dt_s);
-  void EnterStage(const std::string& name, const Value& params, double time_s);
+  void EnterStage(const std::string& name, double time_s);
   void SetArms(std::vector<int> arms) { arms_ = std::move(arms); }
-  void SetTask(Value task) { task_ = std::move(task); }
+  // Also parses task.target: throws Error(kConfig) naming the key.
+  void SetTask(Value task);
   void SetCameraWindows(bool on) { camera_windows_ = on; }
   void ResetRun();
   FrameTree& mutable_frames() { return frames_; }
@@ -110,15 +120,15 @@ class StageContext {
   const RobotModel* model_;
   ComponentMaker maker_;
   FrameTree frames_;
-  Value params_ = Value::Map();
   Value task_ = Value::Map();
+  TaskTarget target_;
   double dt_s_ = 0.01, time_s_ = 0, stage_start_s_ = 0;
   std::string stage_name_;
   std::vector<int> arms_ = {0, 1};
   std::map<std::string, std::unique_ptr<Component>> components_;
-  Value memory_ = Value::Map();
-  std::map<std::string, Transform> poses_;
-  Value features_ = Value::Map(), errors_ = Value::Map();
+  StageBlackboard blackboard_;
+  FeatureReport features_;
+  Value errors_ = Value::Map();
   std::map<std::string, CameraRequest> camera_requests_;
   bool camera_windows_ = false;
 };

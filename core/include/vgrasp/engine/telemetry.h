@@ -1,14 +1,16 @@
 // Telemetry and events the engine publishes (see event_bus.h). One Telemetry per
 // control cycle: every believed frame, what the stage saw (features), its errors,
 // the intent it asked for and the command actually sent after the safety layer.
-// Units mm, rad, s. Stage-specific data are free-form Values so a new stage can
-// report new quantities without changing this header.
+// Units mm, rad, s. Features are typed (stage_features.h); the stage's errors are
+// a free-form Value so a new stage can report new quantities without changing
+// this header.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
 #include "vgrasp/engine/frame_tree.h"
+#include "vgrasp/engine/stage_features.h"
 #include "vgrasp/io/value.h"
 #include "vgrasp/robot/observation.h"
 
@@ -31,7 +33,7 @@ struct Telemetry {
   double time_in_stage_s = 0;
   double error_norm = 0;      // the stage's own error measure
   FrameTree frames;           // believed frames
-  Value features = Value::Map();  // e.g. {head_left: {blobs: [...]}, ...}
+  FeatureReport features;         // per camera read this cycle
   Value errors = Value::Map();    // e.g. {e_x_mm: .., e_y_mm: ..}
   Command command;            // after the safety layer
   uint32_t safety_flags = 0;
