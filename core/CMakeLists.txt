@@ -1,7 +1,9 @@
 # vgrasp_core: interfaces, registry, math, io and the engine. Public headers use
 # only Eigen and the standard library; yaml-cpp and nlohmann-json are private.
-# Sources are globbed (CONFIGURE_DEPENDS) so adding a unit is adding its files.
+# urdfdom (the URDF reader, robot/urdf_reader.cpp) is private too: no public
+# header names it. Sources are globbed (CONFIGURE_DEPENDS) so adding a unit is adding its files.
 file(GLOB_RECURSE VGRASP_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+find_package(urdfdom REQUIRED)  # no version file: asking for a version fails
 add_library(vgrasp_core SHARED ${VGRASP_CORE_SOURCES})
 add_library(vgrasp::core ALIAS vgrasp_core)
 set_target_properties(vgrasp_core PROPERTIES EXPORT_NAME core
@@ -11,7 +13,7 @@ target_include_directories(vgrasp_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(vgrasp_core
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} Threads::Threads)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json urdfdom::urdfdom_model ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_definitions(vgrasp_core PRIVATE
   VGRASP_SOURCE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources"
   VGRASP_PLUGIN_RELATIVE_DIR="${VGRASP_PLUGIN_INSTALL_DIR}")

@@ -13,6 +13,7 @@
 #include "vgrasp/error.h"
 #include "vgrasp/io/yaml.h"
 #include "vgrasp/math/rotation.h"
+#include "vgrasp/robot/robot_description.h"
 
 namespace vgrasp {
 namespace {
@@ -294,6 +295,52 @@ IkResult DhChain::SolveIk(const Transform& T_goal, const Eigen::VectorXd& q_star
   }
   best.message = buf;
   return best;
+}
+
+RobotDescription DescriptionFromDhChain(const DhChain& chain, const std::string& prefix,
+                                        const std::string& root_link) {
+  RobotDescription robot;
+  robot.name = prefix + "dh_chain";
+  auto add_link = [&](const std::string& name) { robot.links.push_back(LinkDescription{name, {}, {}, {}}); };
+  auto add_joint = [&](const std::string& name, JointType type, const std::string& parent,
+                       const std::string& child, const Transform& origin) {
+    JointDescription j;
+    j.name = name;
+    j.type = type;
+    j.parent_link = parent;
+    j.child_link = child;
+    j.T_parent_joint = origin;
+    j.axis = Eigen::Vector3d::UnitZ();
+    robot.joints.push_back(j);
+    return &robot.joints.back();
+  };
+  add_link(root_link);
+  add_link(prefix + "0");
+  add_joint(prefix + "mount", JointType::kFixed, root_link, prefix + "0", chain.T_mount());
+  for (int i = 1; i <= chain.dof(); ++i) {
+    // T_{i-1}_i = Rot(z, q + offset) · A_i with A_i = Trans(z, d) · Trans(x, a) · Rot(x, α):
+    // the joint turns the rotor link about z after a fixed Rot(z, offset); A_i is
+    // the fixed joint from the rotor to the D-H frame i.
+    const DhLink& l = chain.links()[i - 1];
+    const std::string frame = prefix + std::to_string(i), rotor = frame + "_rotor";
+    add_link(rotor);
+    add_link(frame);
+    JointDescription* joint = add_joint(prefix + "joint" + std::to_string(i), JointType::kRevolute,
+                                        prefix + std::to_string(i - 1), rotor,
+                                        MakeTransform(RotZ(l.offset), Eigen::Vector3d::Zero()));
+    joint->limits.lower = l.q_min;
+    joint->limits.upper = l.q_max;
+    joint->limits.velocity = l.q_dot_max;
+    DhLink fixed_part = l;
+    fixed_part.offset = 0;
+    add_joint(prefix + "link" + std::to_string(i), JointType::kFixed, rotor, frame,
+              DhChain::LinkTransform(fixed_part, 0));
+  }
+  add_link(prefix + "tool");
+  add_joint(prefix + "tool", JointType::kFixed, prefix + std::to_string(chain.dof()), prefix + "tool",
+            chain.T_flange_tool());
+  robot.Validate();
+  return robot;
 }
 
 }  // namespace vgrasp
