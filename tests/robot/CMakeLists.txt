@@ -13,3 +13,4 @@ vgrasp_add_test(robot_serial_chain SOURCES test_serial_chain.cpp LINK vgrasp_kdl
 vgrasp_add_test(robot_arm_ik SOURCES test_arm_ik.cpp LINK vgrasp_kdl_reference)
 vgrasp_add_test(robot_vendor_urdf SOURCES test_vendor_urdf.cpp LINK vgrasp_kdl_reference)
 vgrasp_add_test(robot_cli SOURCES test_cli_robot.cpp LINK vgrasp_kdl_reference)
+vgrasp_add_test(robot_humanoid_urdf SOURCES test_humanoid_urdf.cpp)

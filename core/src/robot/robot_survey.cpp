@@ -16,6 +16,7 @@ const char* LimbRoleName(LimbSummary::Role role) {
     case LimbSummary::Role::kArm: return "arm";
     case LimbSummary::Role::kLeg: return "leg";
     case LimbSummary::Role::kHead: return "head";
+    case LimbSummary::Role::kGripper: return "gripper";
   }
   return "?";
 }
@@ -54,7 +55,10 @@ LimbSummary::Role RoleOf(const RobotDescription& robot, const ChainSummary& limb
   std::string names = limb.tip;
   const auto path = robot.PathDown(limb.root, limb.tip);
   for (const JointDescription* j : *path) names += " " + j->name + " " + j->child_link;
-  if (NameHasAny(names, {"shoulder", "elbow", "wrist", "arm", "hand", "gripper"})) return LimbSummary::Role::kArm;
+  // Fingers first: a finger's names often carry its hand's ("L_hand_thumb").
+  if (NameHasAny(names, {"finger", "gripper", "thumb", "index", "middle", "ring", "pinky"}))
+    return LimbSummary::Role::kGripper;
+  if (NameHasAny(names, {"shoulder", "elbow", "wrist", "arm", "hand"})) return LimbSummary::Role::kArm;
   if (NameHasAny(names, {"hip", "knee", "ankle", "leg", "foot"})) return LimbSummary::Role::kLeg;
   if (NameHasAny(names, {"neck", "head"})) return LimbSummary::Role::kHead;
   return LimbSummary::Role::kOther;

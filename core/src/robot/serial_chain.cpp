@@ -159,7 +159,7 @@ Eigen::VectorXd SerialChain::ResolveTwist(const Eigen::VectorXd& q, const Twist&
   Twist xi = twist;
   J.bottomRows(3) *= o.rotation_weight_mm;
   xi.tail<3>() *= o.rotation_weight_mm;
-  // A joint at (or within near_limit_rad of) a limit and asked to go further is
+  // A joint at (or within near_limit of) a limit and asked to go further is
   // taken out and the rest re-solved, so the others make up for it.
   std::vector<bool> active(n, true);
   Eigen::VectorXd q_dot = Eigen::VectorXd::Zero(n);
@@ -172,8 +172,8 @@ Eigen::VectorXd SerialChain::ResolveTwist(const Eigen::VectorXd& q, const Twist&
     q_dot = Ja.transpose() * A.ldlt().solve(xi);
     bool changed = false;
     for (int j = 0; j < n; ++j) {
-      if (active[j] && ((q[j] >= upper_[j] - o.near_limit_rad && q_dot[j] > 0) ||
-                        (q[j] <= lower_[j] + o.near_limit_rad && q_dot[j] < 0))) {
+      if (active[j] && ((q[j] >= upper_[j] - o.near_limit && q_dot[j] > 0) ||
+                        (q[j] <= lower_[j] + o.near_limit && q_dot[j] < 0))) {
         active[j] = false;
         changed = true;
       }

@@ -33,7 +33,7 @@ struct ChainSummary {
 };
 
 struct LimbSummary : ChainSummary {
-  enum class Role { kOther, kArm, kLeg, kHead };
+  enum class Role { kOther, kArm, kLeg, kHead, kGripper };
   Role role = Role::kOther;
 };
 const char* LimbRoleName(LimbSummary::Role role);

@@ -32,7 +32,7 @@ enum class IkTarget { kPose, kPosition };
 struct TwistResolutionOptions {
   double rotation_weight_mm = 400;  // a radian counts like this many mm
   double damping_mm = 8;            // DLS damping
-  double near_limit_rad = 0.03;     // a joint this close to a limit and pushed on stops
+  double near_limit = 0.03;  // rad (mm if prismatic): a joint this close to a limit and pushed on stops
   // Joint-centring velocity (1/s) in the Jacobian's null space; only a redundant
   // chain (more than 6 variables) has one. 0: the minimum-norm motion.
   double centring_gain = 0;
