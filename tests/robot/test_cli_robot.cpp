@@ -79,9 +79,13 @@ TEST(RobotCheck, MissingMeshIsAnErrorOnlyWithStrict) {
   EXPECT_EQ(strict.exit_code, 4);
   EXPECT_NE(strict.err.find("link 'pelvis': visual mesh 'package://h1_description/meshes/pelvis.STL' not found"),
             std::string::npos) << strict.err;
-  // ROS_PACKAGE_PATH is searched too.
-  const auto env = RunCli("robot check --json " + kData + "every_joint_type.urdf");
-  EXPECT_EQ(env.exit_code, 0);
+  // $ROS_PACKAGE_PATH is searched too (the CLI inherits this process's environment).
+  ::setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + dir.path().string() + "/").c_str(), 1);
+  const auto env = RunCli("robot check --strict " + kData + "unitree/h1.urdf");
+  ::unsetenv("ROS_PACKAGE_PATH");
+  EXPECT_EQ(env.exit_code, 4);  // the other meshes are still missing
+  EXPECT_EQ(env.err.find("pelvis.STL"), std::string::npos) << env.err;
+  EXPECT_NE(env.err.find("left_hip_yaw_link.STL"), std::string::npos) << env.err;
 }
 
 TEST(RobotCheck, BadFilesAreExit4NamingTheElement) {
