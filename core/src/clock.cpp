@@ -22,25 +22,46 @@ void WallClock::Advance(double dt_s) {
   std::this_thread::sleep_until(next_tick_);
 }
 
-PacedClock::PacedClock(double speed_factor)
-    : factor_(speed_factor), anchor_wall_(std::chrono::steady_clock::now()) {}
+PacedClock::PacedClock(std::unique_ptr<Clock> inner, double speed_factor)
+    : inner_(std::move(inner)), factor_(speed_factor) {}
+
+double PacedClock::Now() const { return inner_->Now(); }
 
 void PacedClock::SetSpeedFactor(double factor) {
+  std::lock_guard<std::mutex> lock(mutex_);
   factor_ = factor;
-  anchor_wall_ = std::chrono::steady_clock::now();
-  anchor_sim_s_ = now_s_;
+  anchored_ = false;
+}
+
+double PacedClock::speed_factor() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return factor_;
+}
+
+void PacedClock::Reanchor() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  anchored_ = false;
 }
 
 void PacedClock::Advance(double dt_s) {
-  now_s_ += dt_s;
-  if (factor_ <= 0) return;
-  const auto due = anchor_wall_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                      std::chrono::duration<double>((now_s_ - anchor_sim_s_) / factor_));
-  const auto now = std::chrono::steady_clock::now();
-  if (due < now - std::chrono::milliseconds(200)) {  // fell behind: re-anchor
-    anchor_wall_ = now;
-    anchor_sim_s_ = now_s_;
-    return;
+  std::chrono::steady_clock::time_point due;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    if (!anchored_) {  // the schedule starts where this step starts
+      anchor_wall_ = now;
+      anchor_s_ = inner_->Now();
+      anchored_ = true;
+    }
+    inner_->Advance(dt_s);
+    if (factor_ <= 0) return;
+    due = anchor_wall_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>((inner_->Now() - anchor_s_) / factor_));
+    if (due < now - std::chrono::milliseconds(200)) {  // fell far behind: re-anchor, do not rush
+      anchor_wall_ = now;
+      anchor_s_ = inner_->Now();
+      return;
+    }
   }
   std::this_thread::sleep_until(due);
 }

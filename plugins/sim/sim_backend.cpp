@@ -80,13 +80,19 @@ ParamSchema SimBackend::Schema() {
          "the scenario (a map, a file path or an embedded name such as 'valve'); the simulator "
          "uses its TRUE robot (robot:, rig:), world: and sim: sections"});
   s.Number("pace", 0.0, "simulated seconds per wall second (0 = as fast as possible)");
+  s.Number("command_timeout_s", CommandTimeout::kDefaultS,
+           "no Apply() for this long (simulated s) stops every actuator (0 = never)");
   return s;
 }
 
 SimBackend::SimBackend(const Value& params)
-    : SimBackend(ParseSimScenario(ResolveScenario(params)), params.GetDouble("pace", 0)) {}
+    : SimBackend(ParseSimScenario(ResolveScenario(params)), params.GetDouble("pace", 0),
+                 params.GetDouble("command_timeout_s", CommandTimeout::kDefaultS)) {}
 
-SimBackend::SimBackend(SimScenario scenario, double pace) : scenario_(std::move(scenario)), pace_(pace) {
+SimBackend::SimBackend(SimScenario scenario, double pace, double command_timeout_s)
+    : scenario_(std::move(scenario)), pace_(pace), command_timeout_(command_timeout_s) {
+  if (!std::isfinite(command_timeout_s) || command_timeout_s < 0)
+    throw Error(ExitCode::kConfig, "sim: command_timeout_s must be a finite number >= 0 (0 = never)");
   const SimSpec& sim = scenario_.sim;
   for (const auto& name : sim.cameras) {
     CameraState c;
@@ -105,7 +111,7 @@ void SimBackend::Reset(uint64_t seed) {
   seed_ = seed;
   rng_.seed(SplitMixImpl(seed));
   if (pace_ > 0) {
-    clock_ = std::make_unique<PacedClock>(pace_);
+    clock_ = std::make_unique<PacedClock>(std::make_unique<SimulatedClock>(), pace_);
   } else {
     auto c = std::make_unique<SimulatedClock>();
     c->Reset(0);
@@ -131,6 +137,7 @@ void SimBackend::Reset(uint64_t seed) {
   valve_velocity_ = 0;
   slips_ = 0;
   command_ = Command::Zero(static_cast<int>(arm_q_[0].size()));
+  command_timeout_.Applied();
   for (auto& [name, c] : cameras_) {
     c.next_capture_s = 0;
     c.frames = 0;
@@ -188,10 +195,15 @@ Transform SimBackend::T_world_handle(int j) const {
 
 // ---------------------------------------------------------------- commands, physics
 
-void SimBackend::Apply(const Command& command) { command_ = command; }
+void SimBackend::Apply(const Command& command) {
+  command_ = command;
+  command_timeout_.Applied();
+}
 
 void SimBackend::Advance(double dt_s) {
   if (!(dt_s > 0)) return;
+  // The contract's command timeout: nobody commanded for too long → stop.
+  if (command_timeout_.Expires(dt_s)) command_ = Command::Stop(static_cast<int>(arm_q_[0].size()));
   const int n = scenario_.sim.physics_substeps;
   for (int k = 0; k < n; ++k) Step(dt_s / n);
   clock_->Advance(dt_s);
@@ -257,7 +269,8 @@ void SimBackend::Step(double h) {
   const ValveSpec& valve = scenario_.world.valve;
   for (int i = 0; i < 2; ++i) {
     const GripperCommand g = command_.gripper[i];
-    if (g != GripperCommand::kHold) gripper_mode_[i] = g;
+    if (g == GripperCommand::kStop) gripper_mode_[i] = GripperCommand::kHold;  // fingers stay where they are
+    else if (g != GripperCommand::kHold) gripper_mode_[i] = g;
     if (gripper_mode_[i] == GripperCommand::kOpen) {
       grasped_[i] = -1;
       gripper_opening_[i] = std::min(r.gripper.max_opening, gripper_opening_[i] + r.gripper.speed * h);

@@ -25,10 +25,11 @@ namespace vgrasp::sim {
 
 class SimBackend final : public RobotBackend {
  public:
-  // params: {scenario: <map or file/embedded name>, pace: speed factor (0 = as fast as possible)}
+  // params: {scenario: <map or file/embedded name>, pace: speed factor (0 = as fast
+  // as possible), command_timeout_s: the contract's command timeout (0 = none)}
   static ParamSchema Schema();
   explicit SimBackend(const Value& params);
-  SimBackend(SimScenario scenario, double pace);
+  SimBackend(SimScenario scenario, double pace, double command_timeout_s = CommandTimeout::kDefaultS);
 
   void Reset(uint64_t seed) override;
   Observation Observe() override;
@@ -88,6 +89,7 @@ class SimBackend final : public RobotBackend {
   uint64_t seed_ = 1;
   std::mt19937_64 rng_;
   Command command_;
+  CommandTimeout command_timeout_;
 
   // State.
   Eigen::Vector3d base_pose_, base_velocity_, odom_pose_;

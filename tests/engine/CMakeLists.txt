@@ -1,6 +1,7 @@
 vgrasp_add_test(engine_safety_test SOURCES safety_layer_test.cpp)
 vgrasp_add_test(engine_scheduler_test SOURCES scheduler_test.cpp)
 vgrasp_add_test(engine_engine_test SOURCES engine_test.cpp)
+vgrasp_add_test(engine_run_snapshot_test SOURCES run_snapshot_test.cpp)
 vgrasp_add_test(engine_cli_test SOURCES cli_test.cpp)
 add_dependencies(engine_cli_test stages sim perception camera_models)
 vgrasp_add_test(engine_alignment_test SOURCES alignment_test.cpp)

@@ -5,7 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "fake_robot.h"
@@ -26,14 +31,21 @@ class FakeStage : public StageController {
  public:
   explicit FakeStage(const Value& p) : p_(p) {}
   void Enter(StageContext&) override { ++enters; }
+  void Leave(StageContext&) override {
+    if (p_.GetBool("throw_in_leave", false)) throw std::runtime_error("leave failed");
+    if (p_.GetBool("throw_int_in_leave", false)) throw 7;
+  }
   std::vector<std::string> RequiredCameras() const override { return {p_.GetString("camera", "head_left")}; }
   StageOutput Step(StageContext& ctx, const Observation&) override {
     StageOutput out;
     if (p_.GetBool("throw", false)) throw std::runtime_error("boom");
+    if (p_.GetBool("throw_int", false)) throw 42;  // not a std::exception
     if (p_.GetBool("use_bad_detector", false)) ctx.Detector("bad").Detect(Image(), nullptr);
     const double wild = p_.GetDouble("wild", 0);
     out.intent.base_velocity = {p_.GetDouble("v", 100), 0, 0.05};
     out.intent.neck_q_dot = {0.3, -0.2};
+    if (p_.GetBool("close_grippers", false)) out.intent.gripper = {GripperCommand::kClose, GripperCommand::kClose};
+    if (ctx.time_in_stage_s() >= p_.GetDouble("nan_after_s", 1e9)) out.intent.base_velocity.x() = std::nan("");
     Twist tw;
     tw << 20, 10, -15, 0.05, 0.0, 0.1;
     if (wild > 0) {
@@ -72,7 +84,8 @@ struct Rig {
   std::unique_ptr<Engine> engine;
 };
 
-Rig MakeEngine(const std::string& stages_yaml, double max_time_s = 600) {
+Rig MakeEngine(const std::string& stages_yaml, double max_time_s = 600,
+               std::shared_ptr<PacedClock> pacing = nullptr) {
   Engine::Setup s;
   auto backend = std::make_unique<FakeBackend>();
   Rig rig;
@@ -81,6 +94,7 @@ Rig MakeEngine(const std::string& stages_yaml, double max_time_s = 600) {
   s.model = FakeModel();
   s.stages = ParseStageSpecs(ParseYaml(stages_yaml));
   s.max_time_s = max_time_s;
+  s.pacing = std::move(pacing);
   s.make_controller = [](const StageSpec& spec) { return std::make_unique<FakeStage>(spec.params); };
   s.make_component = [](const std::string& kind, const std::string& name, const Value&) -> std::unique_ptr<Component> {
     if (kind == kind::kFeatureDetector && name == "bad") return std::make_unique<BadDetector>();
@@ -275,12 +289,12 @@ TEST(Engine, ThreadSafeCommandsPauseStepAbort) {
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const int paused_at = rig.backend->observe_calls;
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  EXPECT_EQ(rig.backend->observe_calls, paused_at);
+  EXPECT_EQ(rig.backend->observe_calls.load(), paused_at);
   engine.Step();
   engine.Step();
   while (rig.backend->observe_calls < paused_at + 2) std::this_thread::yield();
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  EXPECT_EQ(rig.backend->observe_calls, paused_at + 2);
+  EXPECT_EQ(rig.backend->observe_calls.load(), paused_at + 2);
   engine.Start();
   while (rig.backend->observe_calls < paused_at + 30) std::this_thread::yield();
   engine.Abort("operator");
@@ -291,6 +305,231 @@ TEST(Engine, ThreadSafeCommandsPauseStepAbort) {
   engine.Reset(2);
   EXPECT_EQ(engine.state(), EngineState::kIdle);
   EXPECT_EQ(rig.backend->state().base_pose, Eigen::Vector3d::Zero());
+}
+
+// ---------------------------------------------------------------- faults (issue 14)
+
+TEST(Engine, NonStandardExceptionFromAStageStopsSafelyNamingIt) {
+  Rig rig = MakeEngine(R"(
+- {name: search, controller: fake, params: {duration_s: 0.1}}
+- {name: approach, controller: fake_thrower, params: {throw_int: true}}
+)");
+  const RunSummary s = rig.engine->Run();  // before: std::terminate
+  EXPECT_EQ(s.state, EngineState::kAborted);
+  EXPECT_NE(s.message.find("plugin stage_controller/fake_thrower threw: a non-standard exception"), std::string::npos)
+      << s.message;
+  EXPECT_EQ(s.failed_stage, "approach");
+  EXPECT_TRUE(rig.backend->applied.back().IsZero());
+}
+
+TEST(Engine, ExceptionFromLeaveStopsSafelyWithASummary) {
+  Rig rig = MakeEngine(R"(
+- {name: search, controller: fake, params: {duration_s: 0.1, throw_in_leave: true}}
+- {name: approach, controller: fake, params: {duration_s: 0.1}}
+)");
+  const RunSummary s = rig.engine->Run();  // before: the exception left Run()
+  EXPECT_EQ(s.state, EngineState::kAborted);
+  EXPECT_NE(s.message.find("plugin stage_controller/fake threw: leave failed"), std::string::npos) << s.message;
+  EXPECT_EQ(s.failed_stage, "search");
+  EXPECT_TRUE(rig.backend->applied.back().IsZero());
+}
+
+TEST(Engine, NonStandardExceptionFromLeaveDuringAbortStillAborts) {
+  Rig rig = MakeEngine("[{name: search, controller: fake, params: {duration_s: 5, throw_int_in_leave: true}}]");
+  rig.engine->Start();
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(rig.engine->Cycle());
+  rig.engine->Abort("test abort");
+  EXPECT_FALSE(rig.engine->Cycle());
+  const RunSummary s = rig.engine->Summary();
+  EXPECT_EQ(s.state, EngineState::kAborted);
+  EXPECT_NE(s.message.find("aborted: test abort"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("non-standard exception"), std::string::npos) << s.message;
+  EXPECT_TRUE(rig.backend->applied.back().IsZero());
+}
+
+TEST(Engine, NonFiniteJointReadingIsANamedProtectiveStop) {
+  Rig rig = MakeEngine("[{name: search, controller: fake, params: {duration_s: 5}}]");
+  rig.engine->Start();
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(rig.engine->Cycle());
+  ASSERT_FALSE(rig.backend->applied.back().IsZero());
+  rig.backend->state().arms[0].q[2] = std::nan("");
+  EXPECT_FALSE(rig.engine->Cycle());
+  const RunSummary s = rig.engine->Summary();
+  EXPECT_EQ(s.state, EngineState::kAborted);
+  EXPECT_NE(s.message.find("protective stop: non-finite observation arms[0].q[2] = nan"), std::string::npos)
+      << s.message;
+  EXPECT_EQ(s.failed_stage, "search");
+  EXPECT_TRUE(rig.backend->applied.back().IsZero());
+}
+
+TEST(Engine, NonFiniteCommandIsANamedProtectiveStop) {
+  Rig rig = MakeEngine("[{name: search, controller: fake, params: {duration_s: 5, nan_after_s: 0.2}}]");
+  const RunSummary s = rig.engine->Run();  // before: zeroed silently, the run went on
+  EXPECT_EQ(s.state, EngineState::kAborted);
+  EXPECT_NE(s.message.find("protective stop: stage 'search' commanded a non-finite base_velocity[0] = nan"),
+            std::string::npos)
+      << s.message;
+  EXPECT_NEAR(s.sim_time_s, 0.2, 0.0101);
+  EXPECT_TRUE(rig.backend->applied.back().IsZero());
+}
+
+TEST(Engine, FailedApplyIsFollowedByTheStopCommand) {
+  Rig rig = MakeEngine("[{name: search, controller: fake, params: {duration_s: 5}}]");
+  rig.engine->Start();
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(rig.engine->Cycle());
+  const size_t applied = rig.backend->applied.size();
+  ASSERT_FALSE(rig.backend->applied.back().IsZero());
+  rig.backend->apply_failures = 2;  // the command and the first retry fail
+  EXPECT_FALSE(rig.engine->Cycle());
+  EXPECT_EQ(rig.engine->state(), EngineState::kAborted);
+  EXPECT_NE(rig.engine->Summary().message.find("robot_backend threw: fake actuator bus error"), std::string::npos)
+      << rig.engine->Summary().message;
+  // The stop went out after all (third try).
+  ASSERT_EQ(rig.backend->applied.size(), applied + 1);
+  EXPECT_TRUE(rig.backend->applied.back().IsZero());
+  EXPECT_EQ(rig.backend->applied.back().gripper[0], GripperCommand::kStop);
+}
+
+TEST(Engine, AbortStopsClosingGrippersWhereTheyAre) {
+  Rig rig = MakeEngine("[{name: grasp, controller: fake, params: {duration_s: 5, close_grippers: true}}]");
+  rig.engine->Start();
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(rig.engine->Cycle());
+  ASSERT_EQ(rig.backend->applied.back().gripper[0], GripperCommand::kClose);
+  rig.engine->Abort("test abort");
+  EXPECT_FALSE(rig.engine->Cycle());
+  // kHold would let a closing gripper go on closing.
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(rig.backend->applied.back().gripper[i], GripperCommand::kStop) << i;
+}
+
+TEST(Engine, NeckLimitedByItsLinksOwnSpeed) {
+  // The global neck limit (1.5 rad/s) is far above this neck's 5°/s links.
+  Engine::Setup s;
+  auto backend = std::make_unique<FakeBackend>();
+  FakeBackend* fake = backend.get();
+  s.backend = std::move(backend);
+  s.model = FakeModel();
+  std::vector<DhLink> neck = s.model.neck.links();
+  for (auto& l : neck) l.q_dot_max = 5 * M_PI / 180;
+  s.model.neck = DhChain(neck, s.model.neck.T_mount());
+  s.stages = ParseStageSpecs(ParseYaml("[{name: wild, controller: fake, params: {duration_s: 1, wild: 3}}]"));
+  s.make_controller = [](const StageSpec& spec) { return std::make_unique<FakeStage>(spec.params); };
+  Engine engine(std::move(s));
+  engine.Run();
+  ASSERT_GT(fake->applied.size(), 90u);
+  for (const Command& c : fake->applied)
+    for (int k = 0; k < 2; ++k) ASSERT_LE(std::abs(c.neck_q_dot[k]), 5 * M_PI / 180 + 1e-12);
+}
+
+// ---------------------------------------------------------------- one run loop (issue 13)
+
+// Records the thread every event arrives on.
+struct ThreadRecorder : EventSubscriber {
+  void OnEvent(const Event&) override {
+    std::lock_guard<std::mutex> lock(mutex);
+    threads.insert(std::this_thread::get_id());
+    ++events;
+  }
+  std::mutex mutex;
+  std::set<std::thread::id> threads;
+  int events = 0;
+};
+
+// Waits (bounded: a hang is a failure, not a stuck test) until pred() holds.
+template <class P>
+bool Eventually(P pred, double seconds = 20) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return true;
+}
+
+TEST(Engine, EventsArePublishedOnTheEngineThreadOnly) {
+  Rig rig = MakeEngine("[{name: search, controller: fake, timeout_s: 0, params: {duration_s: 1000}}]", 0);
+  auto rec = std::make_shared<ThreadRecorder>();
+  rig.engine->bus().Subscribe(rec);
+  std::thread::id engine_thread;
+  std::thread worker([&] {
+    engine_thread = std::this_thread::get_id();
+    rig.engine->Run();
+  });
+  ASSERT_TRUE(Eventually([&] { return rig.backend->observe_calls > 5; }));
+  for (int i = 0; i < 50; ++i) {  // before: Start/Pause published on this thread
+    rig.engine->Pause();
+    rig.engine->Start();
+    rig.engine->Step();
+    rig.engine->Start();
+  }
+  rig.engine->Abort("done");
+  worker.join();
+  EXPECT_EQ(rig.engine->state(), EngineState::kAborted);
+  std::lock_guard<std::mutex> lock(rec->mutex);
+  EXPECT_GT(rec->events, 5);
+  EXPECT_EQ(rec->threads, std::set<std::thread::id>{engine_thread});
+}
+
+TEST(Engine, PauseIsTheEngineStateAndStepRunsOneCycle) {
+  Rig rig = MakeEngine("[{name: search, controller: fake, timeout_s: 0, params: {duration_s: 1000}}]", 0);
+  Engine& engine = *rig.engine;
+  std::thread worker([&] { engine.Serve(); });
+  ASSERT_TRUE(Eventually([&] { return engine.serving(); }));
+  EXPECT_EQ(engine.state(), EngineState::kIdle);
+  EXPECT_EQ(rig.backend->observe_calls.load(), 0);  // Serve waits for a command
+  engine.Step();                             // from idle: paused, one cycle
+  ASSERT_TRUE(Eventually([&] { return rig.backend->observe_calls == 1; }));
+  EXPECT_EQ(engine.state(), EngineState::kPaused);
+  engine.Start();
+  ASSERT_TRUE(Eventually([&] { return rig.backend->observe_calls > 20; }));
+  engine.Pause();
+  EXPECT_EQ(engine.state(), EngineState::kPaused);
+  engine.Step();  // queued behind a cycle that may still be in flight
+  // Reset goes through the loop too: back to idle, the fake robot at its start.
+  engine.Reset(3);
+  ASSERT_TRUE(Eventually([&] { return engine.state() == EngineState::kIdle && engine.Summary().cycles == 0; }));
+  EXPECT_EQ(rig.backend->state().base_pose, Eigen::Vector3d::Zero());
+  engine.Interrupt();
+  worker.join();
+  EXPECT_FALSE(engine.serving());
+}
+
+TEST(Engine, NoLostWakeUpUnderManyCommandsFromAnotherThread) {
+  Rig rig = MakeEngine("[{name: search, controller: fake, timeout_s: 0, params: {duration_s: 1e6}}]", 0);
+  Engine& engine = *rig.engine;
+  std::thread worker([&] { engine.Serve(); });
+  ASSERT_TRUE(Eventually([&] { return engine.serving(); }));
+  std::mt19937 rng(11);
+  for (int round = 0; round < 300; ++round) {
+    // A burst of random commands ...
+    const int n = std::uniform_int_distribution<int>(1, 8)(rng);
+    for (int i = 0; i < n; ++i) {
+      switch (std::uniform_int_distribution<int>(0, 2)(rng)) {
+        case 0: engine.Start(); break;
+        case 1: engine.Pause(); break;
+        default: engine.Step(); break;
+      }
+    }
+    // ... then paused: every Step must be served, promptly (a lost wake-up
+    // would leave the loop asleep with a step pending).
+    engine.Pause();
+    const int64_t before = engine.Summary().cycles;
+    engine.Step();
+    ASSERT_TRUE(Eventually([&] { return engine.Summary().cycles >= before + 1; }, 10)) << "round " << round;
+    ASSERT_EQ(engine.state(), EngineState::kPaused);
+  }
+  engine.Abort("done");
+  ASSERT_TRUE(Eventually([&] { return engine.state() == EngineState::kAborted; }, 10));
+  engine.Interrupt();
+  worker.join();
+  EXPECT_TRUE(rig.backend->applied.back().IsZero());
+}
+
+TEST(Engine, PacingClockAdvancesOnePeriodPerRunningCycle) {
+  auto pacing = std::make_shared<PacedClock>(std::make_unique<SimulatedClock>(), 0);  // unpaced: no wall time
+  Rig rig = MakeEngine(kFiveStages, 600, pacing);
+  const RunSummary s = rig.engine->Run();
+  ASSERT_TRUE(s.success) << s.message;
+  EXPECT_NEAR(pacing->Now(), s.cycles * rig.engine->control_period_s(), 1e-9);
 }
 
 TEST(Engine, TellsTheBackendWhichCamerasEachStageNeeds) {
@@ -344,6 +583,42 @@ TEST(ResolveHandTwist, LeavesAJointAtItsLimitAlone) {
   const Eigen::VectorXd q_dot = ResolveHandTwist(model.arms[0], q, xi);
   EXPECT_EQ(q_dot[j], 0.0);
   EXPECT_GT(q_dot.norm(), 0.0);  // the others take over
+}
+
+// The last state the engine published.
+struct StateWatcher : EventSubscriber {
+  void OnEvent(const Event& e) override {
+    if (e.type == EventType::kStateChanged) paused = e.message == "paused";
+  }
+  std::atomic<bool> paused{false};
+};
+
+TEST(Recorder, EveryLineIsOneJsonObjectUnderConcurrentCommands) {
+  testing::TempDir dir;
+  {
+    Rig rig = MakeEngine("[{name: search, controller: fake, timeout_s: 0, params: {duration_s: 1000}}]", 0);
+    auto rec = std::make_shared<Recorder>(dir / "rec", RecorderOptions{0, 1}, false);
+    rig.engine->bus().Subscribe(rec);
+    auto watcher = std::make_shared<StateWatcher>();
+    rig.engine->bus().Subscribe(watcher);
+    std::thread worker([&] { rig.engine->Run(); });
+    ASSERT_TRUE(Eventually([&] { return rig.backend->observe_calls > 5; }));
+    for (int i = 0; i < 2000; ++i) {  // before: glued lines from two publishing threads
+      rig.engine->Pause();
+      if (i % 20 == 0)  // now and then until the loop has seen (and published) it
+        ASSERT_TRUE(Eventually([&] { return watcher->paused.load(); }));
+      rig.engine->Start();
+      if (i % 7 == 0) rig.engine->Step();
+    }
+    rig.engine->Abort("done");
+    worker.join();
+    rec->Flush();
+  }
+  const std::vector<Value> lines = ReadRecording(dir / "rec");  // throws on a bad line
+  int states = 0;
+  for (const auto& l : lines) states += l.GetString("type", "") == "state";
+  EXPECT_GE(states, 3);  // running, paused, ..., aborted
+  EXPECT_EQ(lines.back().At("type").AsString(), "telemetry");
 }
 
 TEST(Recorder, WritesJsonLinesAndReadsThemBack) {

@@ -3,7 +3,9 @@
 // neck and two 6-joint arms. Shared by tests/engine and tests/stages.
 #pragma once
 
+#include <atomic>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "vgrasp/engine/robot_model.h"
@@ -66,6 +68,10 @@ class FakeBackend : public RobotBackend {
     return obs_;
   }
   void Apply(const Command& c) override {
+    if (apply_failures > 0) {
+      --apply_failures;
+      throw std::runtime_error("fake actuator bus error");
+    }
     applied.push_back(c);
     obs_.base_velocity = c.base_velocity;
     obs_.neck_q_dot = c.neck_q_dot;
@@ -87,8 +93,9 @@ class FakeBackend : public RobotBackend {
   Observation& state() { return obs_; }
   std::vector<std::vector<std::string>> active_cameras;
   std::vector<Command> applied;
-  int observe_calls = 0;
+  std::atomic<int> observe_calls{0};  // read by tests from another thread
   bool throw_on_observe = false;
+  int apply_failures = 0;  // the next this many Apply() calls throw
 
  private:
   SimulatedClock clock_;

@@ -4,6 +4,8 @@
 // past their limits, abort gives all-zero commands.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "fake_robot.h"
@@ -152,6 +154,103 @@ TEST(SafetyLayer, WorkspaceStopsHandLeavingTheBox) {
   c.arm_q_dot[0] *= -1;
   safety.Reset();
   EXPECT_FALSE(safety.Clamp(c, obs, dt, nullptr).arm_q_dot[0].isZero(0));
+}
+
+TEST(SafetyLayer, EveryJointLimitedByTheTighterOfGlobalAndLinkLimit) {
+  // Neck links at 5°/s under a global 1.5 rad/s; a head carrier with 0.2 rad/s
+  // links under arm_velocity_max 1 rad/s.
+  RobotModel model = FakeModel();
+  std::vector<DhLink> neck = model.neck.links();
+  for (auto& l : neck) l.q_dot_max = 5 * M_PI / 180;
+  model.neck = DhChain(neck, model.neck.T_mount());
+  model.head_carrier = DhChain({{.a = 0, .alpha = 0, .d = 100, .offset = 0, .q_min = -2, .q_max = 2, .q_dot_max = 0.2},
+                                {.a = 200, .alpha = 0, .d = 0, .offset = 0, .q_min = -2, .q_max = 2, .q_dot_max = 0.2}});
+  SafetyLimits limits;
+  limits.neck_acceleration_max = limits.arm_acceleration_max = 1e6;  // isolate the velocity rule
+  SafetyLayer safety(limits, &model);
+  Observation obs;
+  for (auto& a : obs.arms) a.q = Eigen::VectorXd::Zero(6);
+  obs.carrier_q = Eigen::VectorXd::Zero(2);
+  Command c = Command::Zero(6);
+  c.neck_q_dot = {1.0, -0.5};
+  c.carrier_q_dot = Eigen::Vector2d(0.9, 0.3);
+  uint32_t flags = 0;
+  const Command out = safety.Clamp(c, obs, 0.01, &flags);
+  EXPECT_NEAR(std::abs(out.neck_q_dot[0]), 5 * M_PI / 180, 1e-12);  // before: 1.0 (the global limit)
+  EXPECT_NEAR(out.neck_q_dot[1] / out.neck_q_dot[0], -0.5, 1e-12);   // direction kept
+  ASSERT_EQ(out.carrier_q_dot.size(), 2);
+  EXPECT_NEAR(out.carrier_q_dot[0], 0.2, 1e-12);  // before: passed through unclamped
+  EXPECT_NEAR(out.carrier_q_dot[1], 0.2 / 3, 1e-12);
+  EXPECT_TRUE(flags & kClampVelocity);
+  // No carrier in the model: a carrier command does not reach the robot.
+  const RobotModel plain = FakeModel();
+  SafetyLayer plain_safety(limits, &plain);
+  EXPECT_EQ(plain_safety.Clamp(c, obs, 0.01, nullptr).carrier_q_dot.size(), 0);
+}
+
+TEST(SafetyLayer, NonFiniteJointReadingHoldsThatChain) {
+  const RobotModel model = FakeModel();
+  SafetyLimits limits;
+  limits.arm_acceleration_max = 1e6;
+  SafetyLayer safety(limits, &model);
+  Observation obs;
+  for (auto& a : obs.arms) a.q = Eigen::VectorXd::Zero(6);
+  obs.arms[0].q[1] = model.arms[0].links()[1].q_max;  // at its limit ...
+  obs.arms[0].q[3] = std::nan("");                    // ... and one reading broken
+  Command c = Command::Zero(6);
+  c.arm_q_dot[0].setConstant(0.5);  // joint 1 would go past its limit
+  c.arm_q_dot[1].setConstant(0.5);
+  uint32_t flags = 0;
+  const Command out = safety.Clamp(c, obs, 0.01, &flags);
+  EXPECT_TRUE(out.arm_q_dot[0].isZero(0));  // before: the NaN made every check pass
+  EXPECT_TRUE(flags & kNonFiniteObservation);
+  EXPECT_FALSE(out.arm_q_dot[1].isZero(0));  // the other arm is fine
+  obs.arms[0].q[3] = 0;
+  obs.neck_q[0] = std::numeric_limits<double>::infinity();
+  c.neck_q_dot = {0.1, 0.1};
+  EXPECT_TRUE(safety.Clamp(c, obs, 0.01, &flags).neck_q_dot.isZero(0));
+}
+
+TEST(SafetyLayer, AbortStopsTheGrippersWhereTheyAre) {
+  const RobotModel model = FakeModel();
+  SafetyLayer safety(SafetyLimits{}, &model);
+  Observation obs;
+  for (auto& a : obs.arms) a.q = Eigen::VectorXd::Zero(6);
+  Command c = Command::Zero(6);
+  c.gripper = {GripperCommand::kClose, GripperCommand::kOpen};
+  safety.Abort();
+  const Command out = safety.Clamp(c, obs, 0.01, nullptr);
+  // kHold would let a closing gripper go on closing.
+  EXPECT_EQ(out.gripper[0], GripperCommand::kStop);
+  EXPECT_EQ(out.gripper[1], GripperCommand::kStop);
+}
+
+TEST(SafetyLayer, FirstNonFiniteNamesTheField) {
+  Observation obs;
+  for (auto& a : obs.arms) a.q = a.q_dot = Eigen::VectorXd::Zero(6);
+  EXPECT_EQ(FirstNonFinite(obs), "");
+  obs.arms[1].wrench[4] = -std::numeric_limits<double>::infinity();
+  EXPECT_EQ(FirstNonFinite(obs), "arms[1].wrench[4] = -inf");
+  obs.neck_q[1] = std::nan("");
+  EXPECT_EQ(FirstNonFinite(obs).rfind("neck_q[1] = ", 0), 0u) << FirstNonFinite(obs);
+  Command c = Command::Zero(6);
+  EXPECT_EQ(FirstNonFinite(c), "");
+  c.arm_q_dot[1][5] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(FirstNonFinite(c), "arm_q_dot[1][5] = inf");
+}
+
+TEST(SafetyLimits, NonFiniteLimitsAreRefused) {
+  // A NaN limit would pass every comparison and limit nothing.
+  for (const char* yaml : {"{arm_velocity_max: .nan}", "{neck_velocity_max: [1, .inf]}",
+                           "{hand_workspace_max: [.nan, 1, 1]}", "{joint_limit_margin: .nan}"}) {
+    try {
+      SafetyLimits::FromValue(ParseYaml(yaml, "s.yaml"));
+      FAIL() << yaml;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ExitCode::kConfig) << yaml;
+      EXPECT_NE(std::string(e.what()).find("finite"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(SafetyLimits, FromValueReportsUnknownKeysAndBadValues) {

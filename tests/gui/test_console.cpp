@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "vgrasp/calib/head_eye_calibrator.h"
@@ -157,6 +158,45 @@ class ConsoleTest : public QObject {
     QCOMPARE(window.stage_panel()->StateOf("approach"), QString("aborted"));
     QVERIFY(window.session()->last_command().IsZero());
     QCOMPARE(window.session()->state(), vgrasp::EngineState::kAborted);
+  }
+
+  void sessionPauseIsTheEnginesAndStepRunsOneCycle() {
+    // One run loop: the console's Pause is the engine's (before, the session
+    // kept its own loop and state() said "running" while paused).
+    vgrasp::ui::EngineSession session("valve");
+    session.SetSpeed(0);
+    QCOMPARE(session.state(), vgrasp::EngineState::kIdle);
+    session.Start();
+    int64_t cycle = -1;
+    auto latest_cycle = [&] {
+      if (auto snap = session.TakeSnapshot()) cycle = snap->cycle;
+      return cycle;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(latest_cycle() > 5, 60000);
+    session.Pause();
+    QCOMPARE(session.state(), vgrasp::EngineState::kPaused);
+    QVERIFY(session.paused());
+    QTest::qWait(200);  // an in-flight cycle ends; then nothing runs
+    latest_cycle();
+    const int64_t paused_at = cycle;
+    QTest::qWait(200);
+    QCOMPARE(latest_cycle(), paused_at);
+    session.Step();
+    QTRY_COMPARE_WITH_TIMEOUT(latest_cycle(), paused_at + 1, 20000);
+    QTest::qWait(200);
+    QCOMPARE(latest_cycle(), paused_at + 1);
+    QCOMPARE(session.state(), vgrasp::EngineState::kPaused);
+    // The snapshot says what the engine says.
+    session.Step();
+    std::optional<vgrasp::ui::Snapshot> snap;
+    QTRY_VERIFY_WITH_TIMEOUT((snap = session.TakeSnapshot()).has_value(), 20000);
+    QCOMPARE(snap->state, vgrasp::EngineState::kPaused);
+    // Abort while paused stops the robot; Reset goes back to idle.
+    session.Abort();
+    QTRY_COMPARE_WITH_TIMEOUT(session.state(), vgrasp::EngineState::kAborted, 20000);
+    QVERIFY(session.last_command().IsZero());
+    session.Reset();
+    QTRY_COMPARE_WITH_TIMEOUT(session.state(), vgrasp::EngineState::kIdle, 20000);
   }
 
   void calibrationPanelComparesMethodsOnARealDataset() {

@@ -205,7 +205,10 @@ TEST(SimBackend, BaseRespectsVelocityAndAccelerationLimits) {
   sim.Apply(c);
   sim.Advance(0.1);
   EXPECT_NEAR(sim.Observe().base_velocity.x(), b.a_max * 0.1, 1e-6);  // still accelerating
-  for (int k = 0; k < 200; ++k) sim.Advance(0.01);
+  for (int k = 0; k < 200; ++k) {  // a command each cycle (the contract's command timeout)
+    sim.Apply(c);
+    sim.Advance(0.01);
+  }
   EXPECT_NEAR(sim.Observe().base_velocity.x(), b.v_max, 1e-6);
   // Travelled distance after reaching v_max: x = v²/(2a) + v (t - v/a).
   const double T = 2.1, v = b.v_max, a = b.a_max;
@@ -224,6 +227,66 @@ Value DefaultScenarioWithoutAntialiasing() {
   sim_v.Set("render", render);
   doc.Set("sim", sim_v);
   return doc;
+}
+
+TEST(SimBackend, CommandTimeoutStopsEveryActuator) {
+  // The RobotBackend contract: no Apply() for command_timeout_s → every actuator
+  // stops (a paused or dead engine must not leave the robot moving).
+  LoadPluginsOrSkip();
+  SimBackend sim(ParseSimScenario(NearValve(3000, false)), 0, 0.1);
+  Command c = Command::Zero(6);
+  c.base_velocity = Eigen::Vector3d(100, 0, 0);
+  c.neck_q_dot = Eigen::Vector2d(0.2, 0);
+  c.arm_q_dot[0][0] = 0.3;
+  c.gripper[0] = GripperCommand::kClose;
+  for (int k = 0; k < 50; ++k) {  // reach the commanded velocities
+    sim.Apply(c);
+    sim.Advance(0.01);
+  }
+  ASSERT_NEAR(sim.Observe().neck_q_dot[0], 0.2, 1e-12);
+  // The last command holds for 0.1 s after its Apply (the Advance above and
+  // nine more) without a new one ...
+  for (int k = 0; k < 9; ++k) sim.Advance(0.01);
+  Observation o = sim.Observe();
+  EXPECT_NEAR(o.neck_q_dot[0], 0.2, 1e-12);
+  EXPECT_NEAR(o.arms[0].q_dot[0], 0.3, 1e-12);
+  const double opening = o.arms[0].gripper_opening_mm;
+  // ... then the joints stop at once, the gripper where it is, the base under
+  // its deceleration limit.
+  sim.Advance(0.01);
+  o = sim.Observe();
+  EXPECT_EQ(o.neck_q_dot[0], 0.0);
+  EXPECT_EQ(o.arms[0].q_dot[0], 0.0);
+  EXPECT_EQ(o.arms[0].gripper_opening_mm, opening);
+  for (int k = 0; k < 100; ++k) sim.Advance(0.01);
+  o = sim.Observe();
+  EXPECT_EQ(o.base_velocity.norm(), 0.0);
+  EXPECT_EQ(o.arms[0].gripper_opening_mm, opening);
+  // A new command moves it again.
+  sim.Apply(c);
+  sim.Advance(0.01);
+  EXPECT_NEAR(sim.Observe().neck_q_dot[0], 0.2, 1e-12);
+}
+
+TEST(SimBackend, StopHaltsAClosingGripperWhereItIs) {
+  LoadPluginsOrSkip();
+  SimBackend sim(ParseSimScenario(NearValve(3000, false)), 0);
+  Command c = Command::Zero(6);
+  c.gripper[1] = GripperCommand::kClose;
+  sim.Apply(c);
+  sim.Advance(0.05);
+  c.gripper[1] = GripperCommand::kHold;  // hold = go on with the last order: still closing
+  sim.Apply(c);
+  const double before = sim.Observe().arms[1].gripper_opening_mm;
+  sim.Advance(0.05);
+  const double after_hold = sim.Observe().arms[1].gripper_opening_mm;
+  EXPECT_LT(after_hold, before);
+  sim.Apply(Command::Stop(6));
+  for (int k = 0; k < 5; ++k) {
+    sim.Apply(Command::Stop(6));
+    sim.Advance(0.01);
+  }
+  EXPECT_EQ(sim.Observe().arms[1].gripper_opening_mm, after_hold);
 }
 
 TEST(SimBackend, CamerasCaptureAtTheirRates) {
@@ -374,8 +437,10 @@ TEST(SimBackend, OdometryDriftScalesReportedDistance) {
   const Eigen::Vector3d start = sim.Observe().base_pose;
   Command c = Command::Zero(6);
   c.base_velocity = Eigen::Vector3d(300, 0, 0);
-  sim.Apply(c);
-  for (int k = 0; k < 200; ++k) sim.Advance(0.01);
+  for (int k = 0; k < 200; ++k) {
+    sim.Apply(c);
+    sim.Advance(0.01);
+  }
   const double reported = (sim.Observe().base_pose - start).head<2>().norm();
   const GroundTruth t = *sim.Truth();
   const double truth = (Eigen::Vector2d(t.scalars.at("base_x"), t.scalars.at("base_y")) - start.head<2>()).norm();

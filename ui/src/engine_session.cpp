@@ -2,17 +2,16 @@
 
 #include <chrono>
 
-#include "vgrasp/camera/camera_model.h"
 #include "vgrasp/io/resources.h"
 #include "vgrasp/plugin/registry.h"
 #include "vgrasp_ui/camera_view.h"
 
 namespace vgrasp::ui {
 
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 
-// Runs on the engine thread: copy what the UI needs, convert images at a bounded
-// rate, never block on the UI.
+// Runs on the engine thread: the snapshot from core's pure function, images
+// converted at a bounded rate, never blocking on the UI.
 class EngineSession::Subscriber : public EventSubscriber {
  public:
   explicit Subscriber(EngineSession* s) : s_(s) {}
@@ -29,39 +28,11 @@ class EngineSession::Subscriber : public EventSubscriber {
 
  private:
   void OnTelemetry(const Telemetry& t, const Observation* obs) {
+    const Engine& engine = *s_->engine_;
     Snapshot snap;
-    snap.cycle = t.cycle;
-    snap.time_s = t.time_s;
-    snap.stage = t.stage;
-    snap.time_in_stage_s = t.time_in_stage_s;
-    snap.error_norm = t.error_norm;
-    snap.T_base = t.frames.frames();
-    snap.features = t.features;
-    snap.errors = t.errors;
-    snap.command = t.command;
-    snap.safety_flags = t.safety_flags;
-    // Reproject the believed mark into the head cameras (the operator sees at a
-    // glance whether the estimate sits on the red square).
-    if (t.frames.Has("valve")) {
-      std::vector<double> size = {100, 100};
-      if (const Value* target = s_->task_.Find("target"))
-        if (const Value* ms = target->Find("mark_size_mm")) size = ms->AsDoubleList();
-      const double hx = 0.5 * size.at(0), hy = 0.5 * size.at(1);
-      for (const char* cam : {"head_left", "head_right"}) {
-        const CameraModel* model = s_->engine_->model().camera(cam);
-        if (!model || !t.frames.Has(cam)) continue;
-        const Transform T_cam_valve = t.frames.Get(cam, "valve");
-        std::vector<Eigen::Vector2d> px;
-        for (auto [sx, sy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
-          if (auto p = model->Project(T_cam_valve * Eigen::Vector3d(sx * hx, sy * hy, 0))) px.push_back(*p);
-        if (px.size() == 4) snap.reprojected_mark[cam] = px;
-      }
-    }
-    if (auto truth = s_->engine_->backend().Truth()) {
-      snap.T_world_true = truth->T_world;
-      snap.truth_scalars = truth->scalars;
-    }
-    const auto now = Clock::now();
+    static_cast<RunSnapshot&>(snap) =
+        MakeRunSnapshot(engine.state(), t, s_->engine_->backend().Truth(), engine.model(), s_->mark_size_mm_);
+    const auto now = SteadyClock::now();
     const bool due = now - last_images_ > std::chrono::milliseconds(s_->image_period_ms);
     if (obs && (due || force_images_)) {
       for (const auto& [name, frame] : obs->cameras) {
@@ -83,13 +54,15 @@ class EngineSession::Subscriber : public EventSubscriber {
 
   EngineSession* s_;
   std::map<std::string, QImage> images_;
-  Clock::time_point last_images_{};
+  SteadyClock::time_point last_images_{};
   bool force_images_ = true;
   bool images_fresh_ = false;
 };
 
 EngineSession::EngineSession(const std::string& scenario, uint64_t seed)
-    : scenario_name_(scenario), seed_(seed) {
+    : scenario_name_(scenario),
+      seed_(seed),
+      pacing_(std::make_shared<PacedClock>(std::make_unique<SimulatedClock>(), 1.0)) {
   Registry& reg = Registry::Default();
   reg.AddDefaultSearchPaths();
   reg.Load();
@@ -99,47 +72,31 @@ EngineSession::EngineSession(const std::string& scenario, uint64_t seed)
   // The console shows every camera whole: no tracking windows / on-demand frames
   // (perception.camera_windows is for headless runs).
   setup.camera_windows = false;
+  setup.pacing = pacing_;
   stages_ = setup.stages;
   task_ = setup.task;
+  if (const Value* target = task_.Find("target"))
+    if (const Value* ms = target->Find("mark_size_mm")) {
+      const std::vector<double> size = ms->AsDoubleList();
+      if (size.size() != 2) ms->Fail("mark_size_mm: expected [width, height] (mm)");
+      mark_size_mm_ = {size[0], size[1]};
+    }
   engine_ = std::make_unique<Engine>(std::move(setup));
   last_command_ = Command::Zero(engine_->model().arms[0].dof());
   subscriber_ = std::make_shared<Subscriber>(this);
   engine_->bus().Subscribe(subscriber_);
-  worker_ = std::thread([this] { WorkerLoop(); });
+  worker_ = std::thread([this] { engine_->Serve(); });
+  // From here on commands (Reset too) are requests the loop carries out.
+  while (!engine_->serving()) std::this_thread::yield();
 }
 
 EngineSession::~EngineSession() {
-  quit_ = true;
-  wake_.notify_all();
+  engine_->Interrupt();
   if (worker_.joinable()) worker_.join();
 }
 
-void EngineSession::Start() {
-  running_ = true;
-  wake_.notify_all();
-}
-void EngineSession::Pause() { running_ = false; }
-void EngineSession::Step() {
-  running_ = false;
-  ++steps_;
-  wake_.notify_all();
-}
-void EngineSession::Abort(const std::string& reason) {
-  engine_->Abort(reason);
-  abort_pending_ = true;
-  wake_.notify_all();
-}
-void EngineSession::Reset() {
-  running_ = false;
-  reset_pending_ = true;
-  wake_.notify_all();
-}
-void EngineSession::SetSpeed(double factor) { speed_ = factor; }
-
-EngineState EngineSession::state() const { return engine_->state(); }
-
 Command EngineSession::last_command() const {
-  std::lock_guard<std::mutex> lock(const_cast<std::mutex&>(data_mutex_));
+  std::lock_guard<std::mutex> lock(data_mutex_);
   return last_command_;
 }
 
@@ -155,56 +112,6 @@ std::vector<SessionEvent> EngineSession::TakeEvents() {
   std::vector<SessionEvent> out(events_.begin(), events_.end());
   events_.clear();
   return out;
-}
-
-void EngineSession::WorkerLoop() {
-  auto anchor_wall = Clock::now();
-  double anchor_sim = 0;
-  double last_speed = speed_.load();
-  while (!quit_) {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait_for(lock, std::chrono::milliseconds(100), [&] {
-        return quit_ || reset_pending_ || abort_pending_ || steps_ > 0 || (running_ && !finished_);
-      });
-    }
-    if (quit_) break;
-    if (reset_pending_.exchange(false)) {
-      engine_->Reset(seed_);
-      finished_ = false;
-      abort_pending_ = false;
-      steps_ = 0;
-      continue;
-    }
-    const bool abort_now = abort_pending_.exchange(false);
-    const bool step = steps_ > 0;
-    if (!abort_now && !step && !(running_ && !finished_)) continue;
-    if (step) --steps_;
-    if (finished_ && !abort_now) continue;
-    const bool more = engine_->Cycle();  // an abort is applied inside this cycle
-    if (!more) {
-      finished_ = true;
-      running_ = false;
-      continue;
-    }
-    // Pace simulated time to wall time by the speed factor.
-    const double speed = speed_.load();
-    const double sim = engine_->last_observation().time_s;
-    if (speed != last_speed || !running_) {
-      anchor_wall = Clock::now();
-      anchor_sim = sim;
-      last_speed = speed;
-    }
-    if (speed > 0 && running_) {
-      const auto due = anchor_wall + std::chrono::duration_cast<Clock::duration>(
-                                         std::chrono::duration<double>((sim - anchor_sim) / speed));
-      if (due > Clock::now()) std::this_thread::sleep_until(due);
-      else if (Clock::now() - due > std::chrono::milliseconds(250)) {  // fell behind: re-anchor
-        anchor_wall = Clock::now();
-        anchor_sim = sim;
-      }
-    }
-  }
 }
 
 }  // namespace vgrasp::ui

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <memory>
+#include <mutex>
 
 namespace vgrasp {
 
@@ -41,22 +42,31 @@ class WallClock final : public Clock {
   std::chrono::steady_clock::time_point next_tick_;
 };
 
-// Simulated time paced to wall time by a factor (1 = real time, 10 = ten times
-// faster, <= 0 = as fast as possible). Used by the console's speed control.
+// A decorator that paces another clock to wall time: Now() is the inner clock's;
+// Advance(dt) advances the inner clock, then sleeps until wall time has caught up
+// with it by the speed factor (1 = real time, 10 = ten times faster, <= 0 = as
+// fast as possible). The engine's run loop advances one by a control period per
+// running cycle (Engine::Setup::pacing: the console's speed control); a backend
+// may wrap its own clock in one (the simulator's `pace`).
+// SetSpeedFactor and Reanchor may be called from any thread.
 class PacedClock final : public Clock {
  public:
-  explicit PacedClock(double speed_factor = 1.0);
-  double Now() const override { return now_s_; }
+  explicit PacedClock(std::unique_ptr<Clock> inner, double speed_factor = 1.0);
+  double Now() const override;
   void Advance(double dt_s) override;
-  bool IsSimulated() const override { return true; }
-  void SetSpeedFactor(double factor);
-  double speed_factor() const { return factor_; }
+  bool IsSimulated() const override { return inner_->IsSimulated(); }
+  void SetSpeedFactor(double factor);  // re-anchors
+  double speed_factor() const;
+  // Start a new schedule from now (after a pause: do not rush to catch up).
+  void Reanchor();
 
  private:
-  double now_s_ = 0;
+  std::unique_ptr<Clock> inner_;
+  mutable std::mutex mutex_;  // factor and anchor (the UI thread sets the speed)
   double factor_;
   std::chrono::steady_clock::time_point anchor_wall_;
-  double anchor_sim_s_ = 0;
+  double anchor_s_ = 0;
+  bool anchored_ = false;
 };
 
 }  // namespace vgrasp

@@ -23,14 +23,28 @@ const char* EngineStateName(EngineState s) {
 
 namespace {
 
-bool IsOver(EngineState s) {
-  return s == EngineState::kSucceeded || s == EngineState::kFailed || s == EngineState::kAborted;
-}
-
 std::string ComponentLabel(const Component& c, const std::string& fallback) {
   std::string n = c.component_name().empty() ? fallback : c.component_name();
   if (!c.plugin_file().empty()) n += " (" + c.plugin_file() + ")";
   return n;
+}
+
+// Calls a plugin: any exception, of any type, comes out as a PluginFault naming it.
+template <class F>
+auto CallPlugin(const std::string& who, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const PluginFault&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw PluginFault(who, e.what());
+  } catch (...) {
+    throw PluginFault(who, "a non-standard exception (not derived from std::exception)");
+  }
+}
+
+std::string FaultMessage(const PluginFault& e) {
+  return "plugin " + e.component() + " threw: " + std::string(e.what()).substr(e.component().size() + 2);
 }
 
 }  // namespace
@@ -126,7 +140,8 @@ Engine::Engine(Setup setup)
       max_time_s_(setup.max_time_s),
       seed_(setup.seed),
       arms_(setup.arms),
-      camera_windows_(setup.camera_windows) {
+      camera_windows_(setup.camera_windows),
+      pacing_(std::move(setup.pacing)) {
   VGRASP_CHECK(backend_ != nullptr);
   std::string err;
   if (!setup.limits.IsValid(&err)) throw Error(ExitCode::kConfig, err);
@@ -154,43 +169,159 @@ Engine::Engine(Setup setup)
 
 Engine::~Engine() = default;
 
-void Engine::PublishState() {
+std::string Engine::BackendLabel() const { return ComponentLabel(*backend_, "robot_backend"); }
+
+// ---------------------------------------------------------------- commands (any thread)
+
+void Engine::SetState(EngineState s) { state_.store(s); }
+
+void Engine::PublishStateIfChanged() {
+  const EngineState s = state_.load();
+  if (s == published_state_) return;
+  published_state_ = s;
   Event e;
   e.type = EventType::kStateChanged;
   e.time_s = last_obs_.time_s;
-  e.message = EngineStateName(state_.load());
+  e.message = EngineStateName(s);
   bus_.Publish(e);
 }
 
 void Engine::Start() {
-  EngineState s = state_.load();
-  if (s == EngineState::kIdle || s == EngineState::kPaused) {
-    state_ = EngineState::kRunning;
-    PublishState();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const EngineState s = state_.load();
+    if (s == EngineState::kIdle || s == EngineState::kPaused) {
+      SetState(EngineState::kRunning);
+      steps_requested_ = 0;
+    }
   }
   wake_.notify_all();
 }
 
 void Engine::Pause() {
-  EngineState expected = EngineState::kRunning;
-  if (state_.compare_exchange_strong(expected, EngineState::kPaused)) PublishState();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (state_.load() == EngineState::kRunning) SetState(EngineState::kPaused);
+  }
+  wake_.notify_all();
 }
 
 void Engine::Step() {
-  ++steps_requested_;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const EngineState s = state_.load();
+    if (IsOver(s)) return;
+    if (s == EngineState::kRunning || s == EngineState::kIdle) SetState(EngineState::kPaused);
+    ++steps_requested_;
+  }
   wake_.notify_all();
 }
 
 void Engine::Abort(const std::string& reason) {
   {
-    std::lock_guard<std::mutex> lock(wait_mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     abort_reason_ = reason;
+    abort_requested_ = true;
   }
-  abort_requested_ = true;
+  wake_.notify_all();
+}
+
+void Engine::Interrupt() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    interrupt_ = true;
+  }
   wake_.notify_all();
 }
 
 void Engine::Reset(uint64_t seed) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (serving_) {  // the loop's thread does it (and publishes it)
+      reset_requested_ = seed;
+      wake_.notify_all();
+      return;
+    }
+  }
+  DoReset(seed);
+}
+
+// ---------------------------------------------------------------- the run loop (engine thread)
+
+Engine::Turn Engine::WaitForTurn(bool return_when_over, uint64_t* reset_seed) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  // Every condition below is set under mutex_, so no wake-up is lost between
+  // the check and the wait.
+  while (true) {
+    if (interrupt_) {
+      interrupt_ = false;
+      return Turn::kQuit;
+    }
+    if (reset_requested_) {
+      *reset_seed = *reset_requested_;
+      reset_requested_.reset();
+      return Turn::kReset;
+    }
+    const EngineState s = state_.load();
+    if (s != published_state_) return Turn::kPublish;
+    if (IsOver(s)) {
+      if (return_when_over) return Turn::kOver;
+    } else if (abort_requested_) {
+      return Turn::kCycle;  // carried out by the cycle, paused or not
+    } else if (s == EngineState::kRunning) {
+      return Turn::kRunCycle;
+    } else if (steps_requested_ > 0) {
+      --steps_requested_;
+      return Turn::kCycle;
+    }
+    wake_.wait(lock);
+  }
+}
+
+RunSummary Engine::Loop(bool return_when_over) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    VGRASP_CHECK(!serving_);  // one run loop per engine
+    serving_ = true;
+  }
+  bool paced = false;  // the previous turn was a paced running cycle
+  while (true) {
+    uint64_t seed = 0;
+    const Turn turn = WaitForTurn(return_when_over, &seed);
+    if (turn == Turn::kQuit || turn == Turn::kOver) break;
+    if (turn == Turn::kPublish) {
+      PublishStateIfChanged();
+    } else if (turn == Turn::kReset) {
+      DoReset(seed);
+    } else {
+      Cycle();
+      if (turn == Turn::kRunCycle && pacing_) {
+        if (!paced) pacing_->Reanchor();  // after a pause or a step: no rush to catch up
+        pacing_->Advance(period_s_);
+      }
+    }
+    paced = turn == Turn::kRunCycle && pacing_;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    serving_ = false;
+  }
+  return Summary();
+}
+
+RunSummary Engine::Run() {
+  Start();
+  return Loop(/*return_when_over=*/true);
+}
+
+void Engine::Serve() { Loop(/*return_when_over=*/false); }
+
+bool Engine::serving() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return serving_;
+}
+
+void Engine::DoReset(uint64_t seed) {
   std::lock_guard<std::mutex> lock(cycle_mutex_);
   seed_ = seed;
   backend_->Reset(seed);
@@ -202,15 +333,21 @@ void Engine::Reset(uint64_t seed) {
   wall_s_ = 0;
   end_message_.clear();
   failed_stage_.clear();
-  abort_requested_ = false;
-  steps_requested_ = 0;
   last_command_ = Command::Zero(model_.arms[0].dof());
   if (camera_windows_ && !hints_sent_.empty()) backend_->SetCameraHints({});
   hints_sent_.clear();
   if (camera_windows_ && !controllers_.empty()) backend_->SetActiveCameras(controllers_.front()->RequiredCameras());
-  state_ = EngineState::kIdle;
-  PublishState();
+  {
+    std::lock_guard<std::mutex> l(mutex_);
+    abort_requested_ = false;
+    abort_reason_.clear();
+    steps_requested_ = 0;
+    SetState(EngineState::kIdle);
+  }
+  PublishStateIfChanged();
 }
+
+// ---------------------------------------------------------------- one cycle
 
 void Engine::SendCameraHints(const Observation& obs, const StageSpec& spec, bool clear) {
   if (!camera_windows_) return;
@@ -231,7 +368,7 @@ void Engine::SendCameraHints(const Observation& obs, const StageSpec& spec, bool
     }
   }
   if (hints != hints_sent_) {
-    backend_->SetCameraHints(hints);
+    CallPlugin(BackendLabel(), [&] { backend_->SetCameraHints(hints); });
     hints_sent_ = std::move(hints);
   }
 }
@@ -246,19 +383,25 @@ void Engine::EnterCurrentStage(const std::string& why) {
   e.message = why;
   bus_.Publish(e);
   StageController& c = *controllers_[scheduler_->current_index()];
-  backend_->SetActiveCameras(c.RequiredCameras());
+  const std::string label = ComponentLabel(c, "stage_controller/" + spec.controller);
+  const std::vector<std::string> cameras = CallPlugin(label, [&] { return c.RequiredCameras(); });
+  CallPlugin(BackendLabel(), [&] { backend_->SetActiveCameras(cameras); });
   // A new stage starts from whole frames of every camera it requires.
   SendCameraHints(last_obs_, spec, /*clear=*/true);
-  c.Enter(context_);
+  CallPlugin(label, [&] { c.Enter(context_); });
 }
 
 void Engine::Finish(EngineState state, const std::string& message) {
   safety_.Abort();  // every end holds the robot still
   end_message_ = message;
-  if (state != EngineState::kSucceeded && !scheduler_->history().empty())
+  // (Set before only when the scheduler has moved past the failed stage.)
+  if (failed_stage_.empty() && state != EngineState::kSucceeded && !scheduler_->history().empty())
     failed_stage_ = scheduler_->history().back().name;
-  state_ = state;
-  PublishState();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SetState(state);
+  }
+  PublishStateIfChanged();
   Event e;
   e.type = EventType::kFinished;
   e.time_s = last_obs_.time_s;
@@ -266,6 +409,49 @@ void Engine::Finish(EngineState state, const std::string& message) {
   e.message = message;
   e.stage = failed_stage_;
   bus_.Publish(e);
+}
+
+void Engine::StopOnFault(const std::string& fault, double t, bool stage_left) {
+  safety_.Abort();
+  scheduler_->Stop("error", fault, t);
+  if (stage_left) {
+    Event left;
+    left.type = EventType::kStageLeft;
+    left.time_s = t;
+    left.stage = context_.stage_name();
+    left.outcome = "error";
+    left.message = fault;
+    bus_.Publish(left);
+  }
+  Finish(EngineState::kAborted, fault);
+}
+
+void Engine::AbortNow(double t) {
+  std::string reason;
+  {
+    std::lock_guard<std::mutex> l(mutex_);
+    reason = abort_reason_;
+  }
+  safety_.Abort();
+  std::string leave_fault;
+  if (started_) {
+    const StageSpec& spec = scheduler_->current();
+    StageController& c = *controllers_[scheduler_->current_index()];
+    try {
+      CallPlugin(ComponentLabel(c, "stage_controller/" + spec.controller), [&] { c.Leave(context_); });
+    } catch (const PluginFault& e) {
+      leave_fault = FaultMessage(e);
+    }
+    Event e;
+    e.type = EventType::kStageLeft;
+    e.time_s = t;
+    e.stage = spec.name;
+    e.outcome = "aborted";
+    e.message = reason;
+    bus_.Publish(e);
+  }
+  scheduler_->Stop("aborted", reason, t);
+  Finish(EngineState::kAborted, "aborted: " + reason + (leave_fault.empty() ? "" : "; then " + leave_fault));
 }
 
 Command Engine::Resolve(const ControlIntent& intent, const Observation& obs) const {
@@ -282,15 +468,120 @@ Command Engine::Resolve(const ControlIntent& intent, const Observation& obs) con
   return c;
 }
 
-void Engine::ApplyAndAdvance(const Command& command) {
+void Engine::ApplyAndAdvance(const Command& command, double t) {
   last_command_ = command;
-  backend_->Apply(command);
-  backend_->Advance(period_s_);
+  std::string fault;
+  try {
+    CallPlugin(BackendLabel(), [&] {
+      backend_->Apply(command);
+      backend_->Advance(period_s_);
+    });
+    return;
+  } catch (const PluginFault& e) {
+    fault = FaultMessage(e);
+  }
+  if (!IsOver(state_.load())) StopOnFault(fault, t, /*stage_left=*/false);
+  // The command may not have reached the robot: send the stop again (a few
+  // tries; the backend's command timeout is the last line behind this).
+  last_command_ = Command::Stop(model_.arms[0].dof());
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    try {
+      backend_->Apply(last_command_);
+      return;
+    } catch (...) {
+    }
+  }
+}
+
+// The current stage's cycle: Step, watchdog, transitions. Returns false once the
+// task is over. Any exception ends the task here, named.
+bool Engine::StepStage(const Observation& obs, Telemetry* tel, Command* wanted) {
+  const double t = obs.time_s;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (state_.load() == EngineState::kIdle) SetState(EngineState::kRunning);  // Cycle() without Start()
+  }
+  PublishStateIfChanged();
+  std::string fault;
+  try {
+    if (!started_) {
+      started_ = true;
+      scheduler_->Start(t);
+      EnterCurrentStage("task start");
+    }
+    const int index = scheduler_->current_index();
+    StageController& controller = *controllers_[index];
+    const StageSpec& spec = scheduler_->current();
+    const std::string label = ComponentLabel(controller, "stage_controller/" + spec.controller);
+    tel->stage = spec.name;
+    tel->time_in_stage_s = t - scheduler_->stage_start_s();
+    StageOutput out = CallPlugin(label, [&] { return controller.Step(context_, obs); });
+    tel->error_norm = out.status.error_norm;
+    if (max_time_s_ > 0 && t - scheduler_->history().front().start_s > max_time_s_ &&
+        out.status.state == StageState::kRunning) {
+      out.status.state = StageState::kFailed;
+      out.status.reason = "task watchdog: exceeded max_time_s = " + std::to_string(max_time_s_) + " s";
+      // No fallback for the task watchdog.
+      scheduler_->Stop("timeout", out.status.reason, t);
+      Finish(EngineState::kFailed, out.status.reason);
+      return false;
+    }
+    const Scheduler::Transition tr = scheduler_->Update(out.status, t);
+    if (tr.decision == Scheduler::Decision::kStay) {
+      const Command resolved = Resolve(out.intent, obs);
+      const std::string bad = FirstNonFinite(resolved);
+      if (!bad.empty()) {
+        StopOnFault("protective stop: stage '" + spec.name + "' commanded a non-finite " + bad, t, true);
+        return false;
+      }
+      *wanted = resolved;
+      SendCameraHints(obs, spec, /*clear=*/false);
+      return true;
+    }
+    try {
+      CallPlugin(label, [&] { controller.Leave(context_); });
+    } catch (const PluginFault& e) {
+      // The scheduler has moved on already: name the stage that was left.
+      failed_stage_ = spec.name;
+      StopOnFault(FaultMessage(e) + " (leaving stage '" + spec.name + "')", t, /*stage_left=*/true);
+      return false;
+    }
+    Event left;
+    left.type = EventType::kStageLeft;
+    left.time_s = t;
+    left.stage = spec.name;
+    left.outcome = tr.outcome;
+    left.message = tr.reason;
+    bus_.Publish(left);
+    if (tr.decision == Scheduler::Decision::kNext || tr.decision == Scheduler::Decision::kFallback) {
+      EnterCurrentStage(tr.decision == Scheduler::Decision::kNext ? "after '" + spec.name + "' " + tr.outcome
+                                                                  : "fallback from '" + spec.name + "'");
+      return true;
+    }
+    if (tr.decision == Scheduler::Decision::kSucceeded) {
+      Finish(EngineState::kSucceeded, "all stages done");
+    } else {
+      Finish(EngineState::kFailed, "stage '" + spec.name + "' " + tr.outcome + ": " + tr.reason);
+    }
+    return false;
+  } catch (const PluginFault& e) {
+    fault = FaultMessage(e);
+  } catch (const Error& e) {
+    fault = std::string("configuration error in stage '") + context_.stage_name() + "': " + e.what();
+  } catch (const std::exception& e) {
+    fault = std::string("unexpected exception in stage '") + context_.stage_name() + "': " + e.what();
+  } catch (...) {
+    fault = std::string("unexpected non-standard exception in stage '") + context_.stage_name() + "'";
+  }
+  *wanted = Command::Zero(model_.arms[0].dof());
+  if (!IsOver(state_.load())) StopOnFault(fault, t, /*stage_left=*/true);
+  return false;
 }
 
 bool Engine::Cycle() {
   std::lock_guard<std::mutex> lock(cycle_mutex_);
   const auto wall0 = std::chrono::steady_clock::now();
+  PublishStateIfChanged();
   Telemetry tel;
   tel.cycle = cycles_++;
   uint32_t flags = 0;
@@ -298,16 +589,11 @@ bool Engine::Cycle() {
   bool more = true;
 
   try {
-    last_obs_ = backend_->Observe();
-  } catch (const std::exception& e) {
+    CallPlugin(BackendLabel(), [&] { last_obs_ = backend_->Observe(); });
+  } catch (const PluginFault& e) {
     // The backend itself failed: stop everything we can and report it by name.
-    safety_.Abort();
-    scheduler_->Stop("error", e.what(), last_obs_.time_s);
-    Finish(EngineState::kAborted, "plugin " + ComponentLabel(*backend_, "robot_backend") + " threw: " + e.what());
-    try {
-      ApplyAndAdvance(Command::Zero(model_.arms[0].dof()));
-    } catch (...) {
-    }
+    if (!IsOver(state_.load())) StopOnFault(FaultMessage(e), last_obs_.time_s, /*stage_left=*/false);
+    ApplyAndAdvance(Command::Stop(model_.arms[0].dof()), last_obs_.time_s);
     return false;
   }
   const Observation& obs = last_obs_;
@@ -315,106 +601,23 @@ bool Engine::Cycle() {
   tel.time_s = t;
   context_.BeginCycle(FrameTree::Build(model_, obs), t, period_s_);
 
+  bool abort_requested = false;
+  {
+    std::lock_guard<std::mutex> l(mutex_);
+    abort_requested = abort_requested_;
+  }
+  const std::string bad_reading = FirstNonFinite(obs);
   if (IsOver(state_.load())) {
     more = false;
-  } else if (abort_requested_.load()) {
-    std::string reason;
-    {
-      std::lock_guard<std::mutex> l(wait_mutex_);
-      reason = abort_reason_;
-    }
-    safety_.Abort();
-    if (started_) {
-      controllers_[scheduler_->current_index()]->Leave(context_);
-      Event e;
-      e.type = EventType::kStageLeft;
-      e.time_s = t;
-      e.stage = scheduler_->current().name;
-      e.outcome = "aborted";
-      e.message = reason;
-      bus_.Publish(e);
-    }
-    scheduler_->Stop("aborted", reason, t);
-    Finish(EngineState::kAborted, "aborted: " + reason);
+  } else if (abort_requested) {
+    AbortNow(t);
+    more = false;
+  } else if (!bad_reading.empty()) {
+    // A NaN reading passes every limit check: stop, naming it.
+    StopOnFault("protective stop: non-finite observation " + bad_reading, t, /*stage_left=*/started_);
     more = false;
   } else {
-    if (state_.load() == EngineState::kIdle) state_ = EngineState::kRunning;
-    std::string fault;
-    try {
-      if (!started_) {
-        started_ = true;
-        scheduler_->Start(t);
-        EnterCurrentStage("task start");
-      }
-      const int index = scheduler_->current_index();
-      StageController& controller = *controllers_[index];
-      const StageSpec& spec = scheduler_->current();
-      tel.stage = spec.name;
-      tel.time_in_stage_s = t - scheduler_->stage_start_s();
-      StageOutput out;
-      try {
-        out = controller.Step(context_, obs);
-      } catch (const PluginFault&) {
-        throw;
-      } catch (const std::exception& e) {
-        throw PluginFault(ComponentLabel(controller, "stage_controller/" + spec.controller), e.what());
-      }
-      tel.error_norm = out.status.error_norm;
-      if (max_time_s_ > 0 && t - scheduler_->history().front().start_s > max_time_s_ &&
-          out.status.state == StageState::kRunning) {
-        out.status.state = StageState::kFailed;
-        out.status.reason = "task watchdog: exceeded max_time_s = " + std::to_string(max_time_s_) + " s";
-        // No fallback for the task watchdog.
-        scheduler_->Stop("timeout", out.status.reason, t);
-        Finish(EngineState::kFailed, out.status.reason);
-        more = false;
-      } else {
-        const Scheduler::Transition tr = scheduler_->Update(out.status, t);
-        if (tr.decision == Scheduler::Decision::kStay) {
-          wanted = Resolve(out.intent, obs);
-          SendCameraHints(obs, spec, /*clear=*/false);
-        } else {
-          controller.Leave(context_);
-          Event left;
-          left.type = EventType::kStageLeft;
-          left.time_s = t;
-          left.stage = spec.name;
-          left.outcome = tr.outcome;
-          left.message = tr.reason;
-          bus_.Publish(left);
-          if (tr.decision == Scheduler::Decision::kNext || tr.decision == Scheduler::Decision::kFallback) {
-            EnterCurrentStage(tr.decision == Scheduler::Decision::kNext ? "after '" + spec.name + "' " + tr.outcome
-                                                                        : "fallback from '" + spec.name + "'");
-          } else if (tr.decision == Scheduler::Decision::kSucceeded) {
-            Finish(EngineState::kSucceeded, "all stages done");
-            more = false;
-          } else {
-            Finish(EngineState::kFailed, "stage '" + spec.name + "' " + tr.outcome + ": " + tr.reason);
-            more = false;
-          }
-        }
-      }
-    } catch (const PluginFault& e) {
-      fault = "plugin " + e.component() + " threw: " + std::string(e.what()).substr(e.component().size() + 2);
-    } catch (const Error& e) {
-      fault = std::string("configuration error in stage '") + context_.stage_name() + "': " + e.what();
-    } catch (const std::exception& e) {
-      fault = std::string("unexpected exception in stage '") + context_.stage_name() + "': " + e.what();
-    }
-    if (!fault.empty()) {
-      safety_.Abort();
-      wanted = Command::Zero(model_.arms[0].dof());
-      scheduler_->Stop("error", fault, t);
-      Event left;
-      left.type = EventType::kStageLeft;
-      left.time_s = t;
-      left.stage = context_.stage_name();
-      left.outcome = "error";
-      left.message = fault;
-      bus_.Publish(left);
-      Finish(EngineState::kAborted, fault);
-      more = false;
-    }
+    more = StepStage(obs, &tel, &wanted);
   }
 
   const Command safe = safety_.Clamp(wanted, obs, period_s_, &flags);
@@ -434,16 +637,8 @@ bool Engine::Cycle() {
   }
   tel.features = context_.features();
   tel.errors = context_.errors();
-  try {
-    ApplyAndAdvance(safe);
-  } catch (const std::exception& e) {
-    if (!IsOver(state_.load())) {
-      safety_.Abort();
-      scheduler_->Stop("error", e.what(), t);
-      Finish(EngineState::kAborted, "plugin " + ComponentLabel(*backend_, "robot_backend") + " threw: " + e.what());
-    }
-    more = false;
-  }
+  ApplyAndAdvance(safe, t);
+  if (IsOver(state_.load())) more = false;
   Event te;
   te.type = EventType::kTelemetry;
   te.time_s = t;
@@ -453,22 +648,6 @@ bool Engine::Cycle() {
   bus_.Publish(te);
   wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return more;
-}
-
-RunSummary Engine::Run() {
-  Start();
-  while (true) {
-    {
-      std::unique_lock<std::mutex> lock(wait_mutex_);
-      wake_.wait(lock, [&] {
-        return state_.load() != EngineState::kPaused || steps_requested_.load() > 0 || abort_requested_.load();
-      });
-    }
-    const bool stepping = state_.load() == EngineState::kPaused;
-    if (stepping && steps_requested_.load() > 0) --steps_requested_;
-    if (!Cycle()) break;
-  }
-  return Summary();
 }
 
 RunSummary Engine::Summary() const {

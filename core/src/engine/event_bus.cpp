@@ -37,6 +37,9 @@ void EventBus::Publish(const Event& event) {
       // A broken subscriber must not stop the control loop.
       std::cerr << "vgrasp: event subscriber failed and was removed: " << e.what() << "\n";
       Unsubscribe(s.get());
+    } catch (...) {
+      std::cerr << "vgrasp: event subscriber failed (a non-standard exception) and was removed\n";
+      Unsubscribe(s.get());
     }
   }
 }

@@ -97,6 +97,12 @@ bool SafetyLimits::IsValid(std::string* error) const {
     if (error) *error = "safety: " + m;
     return false;
   };
+  const bool finite = base_velocity_max.allFinite() && base_acceleration_max.allFinite() &&
+                      neck_velocity_max.allFinite() && std::isfinite(neck_acceleration_max) &&
+                      std::isfinite(arm_velocity_max) && std::isfinite(arm_acceleration_max) &&
+                      hand_workspace_min.allFinite() && hand_workspace_max.allFinite() &&
+                      std::isfinite(joint_limit_margin);
+  if (!finite) return fail("every limit must be a finite number (a NaN would limit nothing)");
   if ((base_velocity_max.array() < 0).any() || (neck_velocity_max.array() < 0).any() || arm_velocity_max < 0)
     return fail("velocity limits must be >= 0");
   if ((base_acceleration_max.array() <= 0).any() || neck_acceleration_max <= 0 || arm_acceleration_max <= 0)
@@ -114,6 +120,96 @@ void SafetyLayer::Reset() {
   have_previous_ = false;
 }
 
+namespace {
+
+std::string NonFiniteIn(const Eigen::VectorXd& v, const std::string& name) {
+  for (int i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) return name + "[" + std::to_string(i) + "] = " + std::to_string(v[i]);
+  return "";
+}
+
+// The joint velocities `prev` as a start for the acceleration limit: the
+// measured ones when they fit, else zero.
+Eigen::VectorXd MeasuredOrZero(const Eigen::VectorXd& measured, Eigen::Index dof) {
+  return measured.size() == dof && measured.allFinite() ? measured : Eigen::VectorXd::Zero(dof);
+}
+
+}  // namespace
+
+std::string FirstNonFinite(const Observation& o) {
+  std::vector<std::pair<std::string, Eigen::VectorXd>> fields = {
+      {"time_s", Eigen::VectorXd::Constant(1, o.time_s)}, {"base_pose", o.base_pose},
+      {"base_velocity", o.base_velocity},                 {"neck_q", o.neck_q},
+      {"neck_q_dot", o.neck_q_dot},                       {"carrier_q", o.carrier_q},
+      {"carrier_q_dot", o.carrier_q_dot}};
+  for (int i = 0; i < 2; ++i) {
+    const std::string arm = "arms[" + std::to_string(i) + "].";
+    fields.push_back({arm + "q", o.arms[i].q});
+    fields.push_back({arm + "q_dot", o.arms[i].q_dot});
+    fields.push_back({arm + "wrench", o.arms[i].wrench});
+    fields.push_back({arm + "gripper_opening_mm", Eigen::VectorXd::Constant(1, o.arms[i].gripper_opening_mm)});
+  }
+  for (const auto& [name, v] : fields) {
+    std::string bad = NonFiniteIn(v, name);
+    if (!bad.empty()) return bad;
+  }
+  return "";
+}
+
+std::string FirstNonFinite(const Command& c) {
+  std::string bad = NonFiniteIn(c.base_velocity, "base_velocity");
+  if (bad.empty()) bad = NonFiniteIn(c.neck_q_dot, "neck_q_dot");
+  if (bad.empty()) bad = NonFiniteIn(c.carrier_q_dot, "carrier_q_dot");
+  for (int i = 0; i < 2 && bad.empty(); ++i) bad = NonFiniteIn(c.arm_q_dot[i], "arm_q_dot[" + std::to_string(i) + "]");
+  return bad;
+}
+
+uint32_t SafetyLayer::LimitChain(Eigen::Ref<Eigen::VectorXd> q_dot, const Eigen::VectorXd& prev,
+                                 const Eigen::VectorXd& q, const DhChain* chain, const Eigen::VectorXd& v_global,
+                                 double a_max, double dt_s) const {
+  uint32_t flags = 0;
+  const Eigen::Index dof = q_dot.size();
+  // Non-finite → zero (a broken plugin must not reach the motors).
+  if (!Finite(q_dot)) q_dot.setZero(), flags |= kNonFiniteCommand;
+  // Velocity: the tighter of the global and the link's own limit (uniform
+  // scaling keeps the commanded direction).
+  Eigen::VectorXd v_max = v_global;
+  if (chain && chain->dof() == dof)
+    for (int j = 0; j < dof; ++j) v_max[j] = std::min(v_max[j], chain->links()[j].q_dot_max);
+  if (ScaleInto(q_dot, v_max)) flags |= kClampVelocity;
+  // Acceleration: change per cycle from the last command.
+  if (dt_s > 0) {
+    const Eigen::VectorXd from = prev.size() == dof ? prev : Eigen::VectorXd::Zero(dof);
+    Eigen::VectorXd d = q_dot - from;
+    if (ScaleInto(d, Eigen::VectorXd::Constant(dof, a_max * dt_s))) {
+      q_dot = from + d;
+      flags |= kClampAcceleration;
+    }
+  }
+  if (!chain || chain->dof() != dof || q.size() != dof) return flags;
+  // A joint reading that is not finite makes every check below pass (NaN
+  // compares false): hold the chain still instead.
+  if (!q.allFinite()) {
+    q_dot.setZero();
+    return flags | kNonFiniteObservation;
+  }
+  // Position limits: never command a joint past (limit − margin).
+  if (dt_s <= 0) return flags;
+  for (int j = 0; j < dof; ++j) {
+    const double lo = chain->links()[j].q_min + limits_.joint_limit_margin;
+    const double hi = chain->links()[j].q_max - limits_.joint_limit_margin;
+    const double next = q[j] + q_dot[j] * dt_s;
+    if (next > hi && q_dot[j] > 0) {
+      q_dot[j] = std::max(0.0, (hi - q[j]) / dt_s);
+      flags |= kClampJointLimit;
+    } else if (next < lo && q_dot[j] < 0) {
+      q_dot[j] = std::min(0.0, (lo - q[j]) / dt_s);
+      flags |= kClampJointLimit;
+    }
+  }
+  return flags;
+}
+
 Command SafetyLayer::Clamp(const Command& wanted, const Observation& obs, double dt_s, uint32_t* flags_out) {
   uint32_t flags = 0;
   Command c = wanted;
@@ -121,43 +217,33 @@ Command SafetyLayer::Clamp(const Command& wanted, const Observation& obs, double
     const int dof = model_ ? model_->arms[i].dof() : static_cast<int>(c.arm_q_dot[i].size());
     if (c.arm_q_dot[i].size() != dof) c.arm_q_dot[i] = Eigen::VectorXd::Zero(dof);
   }
+  // The head carrier: only the model's joints (none → the field stays empty = zero).
+  const DhChain* carrier = model_ && model_->head_carrier.dof() > 0 ? &model_->head_carrier : nullptr;
+  if (model_) {
+    const int dof = carrier ? carrier->dof() : 0;
+    if (c.carrier_q_dot.size() != dof) c.carrier_q_dot = Eigen::VectorXd::Zero(dof);
+  }
   if (aborted_) {
-    for (int i = 0; i < 2; ++i) c.arm_q_dot[i].setZero();
-    c.base_velocity.setZero();
-    c.neck_q_dot.setZero();
-    c.gripper = {GripperCommand::kHold, GripperCommand::kHold};
+    Command stop = Command::Stop(0);
+    for (int i = 0; i < 2; ++i) stop.arm_q_dot[i] = Eigen::VectorXd::Zero(c.arm_q_dot[i].size());
+    stop.carrier_q_dot = Eigen::VectorXd::Zero(c.carrier_q_dot.size());
+    c = stop;
     previous_ = c;
     have_previous_ = true;
     if (flags_out) *flags_out = kSafetyAbort;
     return c;
   }
-  // Non-finite → zero (a broken plugin must not reach the motors).
+  // The base: non-finite → zero, then velocity and acceleration limits.
   if (!Finite(c.base_velocity)) c.base_velocity.setZero(), flags |= kNonFiniteCommand;
-  if (!Finite(c.neck_q_dot)) c.neck_q_dot.setZero(), flags |= kNonFiniteCommand;
-  for (auto& q : c.arm_q_dot)
-    if (!Finite(q)) q.setZero(), flags |= kNonFiniteCommand;
-
-  // Velocity limits (uniform scaling keeps the commanded direction).
   if (ScaleInto(c.base_velocity, limits_.base_velocity_max)) flags |= kClampVelocity;
-  if (ScaleInto(c.neck_q_dot, limits_.neck_velocity_max)) flags |= kClampVelocity;
-  for (int i = 0; i < 2; ++i) {
-    const int dof = c.arm_q_dot[i].size();
-    Eigen::VectorXd max = Eigen::VectorXd::Constant(dof, limits_.arm_velocity_max);
-    if (model_)
-      for (int j = 0; j < dof; ++j) max[j] = std::min(max[j], model_->arms[i].links()[j].q_dot_max);
-    if (ScaleInto(c.arm_q_dot[i], max)) flags |= kClampVelocity;
-  }
 
-  // Acceleration limits: change per cycle, from the last command or, on the
-  // first cycle, from the measured velocities.
+  // On the first cycle the acceleration limits start from the measured velocities.
   if (!have_previous_) {
     previous_ = Command::Zero(0);
     previous_.base_velocity = obs.base_velocity.allFinite() ? obs.base_velocity : Eigen::Vector3d::Zero();
     previous_.neck_q_dot = obs.neck_q_dot.allFinite() ? obs.neck_q_dot : Eigen::Vector2d::Zero();
-    for (int i = 0; i < 2; ++i)
-      previous_.arm_q_dot[i] = obs.arms[i].q_dot.size() == c.arm_q_dot[i].size() && obs.arms[i].q_dot.allFinite()
-                                   ? obs.arms[i].q_dot
-                                   : Eigen::VectorXd::Zero(c.arm_q_dot[i].size());
+    previous_.carrier_q_dot = MeasuredOrZero(obs.carrier_q_dot, c.carrier_q_dot.size());
+    for (int i = 0; i < 2; ++i) previous_.arm_q_dot[i] = MeasuredOrZero(obs.arms[i].q_dot, c.arm_q_dot[i].size());
     have_previous_ = true;
   }
   if (dt_s > 0) {
@@ -166,54 +252,26 @@ Command SafetyLayer::Clamp(const Command& wanted, const Observation& obs, double
       c.base_velocity = previous_.base_velocity + d;
       flags |= kClampAcceleration;
     }
-    d = c.neck_q_dot - previous_.neck_q_dot;
-    if (ScaleInto(d, Eigen::VectorXd::Constant(2, limits_.neck_acceleration_max * dt_s))) {
-      c.neck_q_dot = previous_.neck_q_dot + d;
-      flags |= kClampAcceleration;
-    }
-    for (int i = 0; i < 2; ++i) {
-      const int dof = c.arm_q_dot[i].size();
-      Eigen::VectorXd prev = previous_.arm_q_dot[i].size() == dof ? previous_.arm_q_dot[i]
-                                                                  : Eigen::VectorXd::Zero(dof);
-      d = c.arm_q_dot[i] - prev;
-      if (ScaleInto(d, Eigen::VectorXd::Constant(dof, limits_.arm_acceleration_max * dt_s))) {
-        c.arm_q_dot[i] = prev + d;
-        flags |= kClampAcceleration;
-      }
-    }
   }
-
-  // Joint position limits: never command a joint past (limit − margin).
-  auto limit_joint = [&](double q, double& q_dot, double lo, double hi) {
-    lo += limits_.joint_limit_margin;
-    hi -= limits_.joint_limit_margin;
-    if (dt_s <= 0) return;
-    const double next = q + q_dot * dt_s;
-    if (next > hi && q_dot > 0) {
-      q_dot = std::max(0.0, (hi - q) / dt_s);
-      flags |= kClampJointLimit;
-    } else if (next < lo && q_dot < 0) {
-      q_dot = std::min(0.0, (lo - q) / dt_s);
-      flags |= kClampJointLimit;
-    }
-  };
-  if (model_ && model_->neck.dof() == 2)
-    for (int j = 0; j < 2; ++j)
-      limit_joint(obs.neck_q[j], c.neck_q_dot[j], model_->neck.links()[j].q_min, model_->neck.links()[j].q_max);
-  for (int i = 0; i < 2 && model_; ++i) {
-    const DhChain& arm = model_->arms[i];
-    if (obs.arms[i].q.size() != arm.dof()) continue;
-    for (int j = 0; j < arm.dof(); ++j)
-      limit_joint(obs.arms[i].q[j], c.arm_q_dot[i][j], arm.links()[j].q_min, arm.links()[j].q_max);
+  const DhChain* neck = model_ && model_->neck.dof() == 2 ? &model_->neck : nullptr;
+  flags |= LimitChain(c.neck_q_dot, previous_.neck_q_dot, obs.neck_q, neck, limits_.neck_velocity_max,
+                      limits_.neck_acceleration_max, dt_s);
+  const auto arm_v = [&](Eigen::Index dof) { return Eigen::VectorXd::Constant(dof, limits_.arm_velocity_max); };
+  flags |= LimitChain(c.carrier_q_dot, previous_.carrier_q_dot, obs.carrier_q, carrier,
+                      arm_v(c.carrier_q_dot.size()), limits_.arm_acceleration_max, dt_s);
+  for (int i = 0; i < 2; ++i) {
+    const DhChain* arm = model_ ? &model_->arms[i] : nullptr;
+    flags |= LimitChain(c.arm_q_dot[i], previous_.arm_q_dot[i], obs.arms[i].q, arm, arm_v(c.arm_q_dot[i].size()),
+                        limits_.arm_acceleration_max, dt_s);
     // Workspace: stop an arm whose hand would move further out of the box.
-    if (dt_s > 0 && !c.arm_q_dot[i].isZero(0)) {
-      const Eigen::Vector3d p_now = arm.Forward(obs.arms[i].q).translation();
-      const Eigen::Vector3d p_next = arm.Forward(obs.arms[i].q + c.arm_q_dot[i] * dt_s).translation();
-      const double d_next = BoxDistance(p_next, limits_.hand_workspace_min, limits_.hand_workspace_max);
-      if (d_next > 0 && d_next >= BoxDistance(p_now, limits_.hand_workspace_min, limits_.hand_workspace_max)) {
-        c.arm_q_dot[i].setZero();
-        flags |= kClampWorkspace;
-      }
+    if (!arm || obs.arms[i].q.size() != arm->dof() || dt_s <= 0 || c.arm_q_dot[i].isZero(0)) continue;
+    const Eigen::Vector3d p_now = arm->Forward(obs.arms[i].q).translation();
+    const Eigen::Vector3d p_next = arm->Forward(obs.arms[i].q + c.arm_q_dot[i] * dt_s).translation();
+    const double d_next = BoxDistance(p_next, limits_.hand_workspace_min, limits_.hand_workspace_max);
+    if (!p_next.allFinite() || (d_next > 0 && d_next >= BoxDistance(p_now, limits_.hand_workspace_min,
+                                                                       limits_.hand_workspace_max))) {
+      c.arm_q_dot[i].setZero();
+      flags |= kClampWorkspace;
     }
   }
   previous_ = c;

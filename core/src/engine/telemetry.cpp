@@ -40,6 +40,7 @@ const char* GripperName(GripperCommand g) {
     case GripperCommand::kHold: return "hold";
     case GripperCommand::kOpen: return "open";
     case GripperCommand::kClose: return "close";
+    case GripperCommand::kStop: return "stop";
   }
   return "?";
 }

@@ -8,6 +8,12 @@ Command Command::Zero(int arm_dof) {
   return c;
 }
 
+Command Command::Stop(int arm_dof) {
+  Command c = Zero(arm_dof);
+  c.gripper = {GripperCommand::kStop, GripperCommand::kStop};
+  return c;
+}
+
 bool Command::IsZero() const {
   if (!base_velocity.isZero(0) || !neck_q_dot.isZero(0)) return false;
   if (carrier_q_dot.size() && !carrier_q_dot.isZero(0)) return false;

@@ -1,19 +1,17 @@
-// EngineSession — runs one vgrasp::Engine on a worker thread for the console and
-// hands the UI what it needs without ever blocking it:
-//  - the latest Snapshot (believed frames, truth, features, errors, command,
+// EngineSession — runs one vgrasp::Engine for the console: a worker thread lives
+// in the engine's own run loop (Engine::Serve), so Start/Pause/Step/Abort/Reset
+// are the engine's commands and state() is the engine's state. Pacing to wall
+// time is a PacedClock the loop advances (SetSpeed). The UI never blocks:
+//  - the latest Snapshot (a RunSnapshot made by core's MakeRunSnapshot, plus the
 //    camera images) is kept in one slot that each cycle overwrites — images are
 //    converted at most every `image_period_ms` of wall time, so nothing queues;
 //  - discrete events (stage entered/left, log, finished) go to a bounded queue.
-// The UI polls both with TakeSnapshot()/TakeEvents() from a timer.
-//
-// Commands (any thread): Start, Pause, Step, Abort, Reset, SetSpeed. Abort wakes
-// the worker even when paused, so it takes effect at the very next cycle.
+// The UI polls both with TakeSnapshot()/TakeEvents() from a timer. Every event
+// comes from the engine's thread.
 #pragma once
 
 #include <QImage>
 
-#include <atomic>
-#include <condition_variable>
 #include <deque>
 #include <map>
 #include <memory>
@@ -24,27 +22,13 @@
 #include <vector>
 
 #include "vgrasp/engine/engine.h"
+#include "vgrasp/engine/run_snapshot.h"
 
 namespace vgrasp::ui {
 
-struct Snapshot {
-  int64_t cycle = 0;
-  double time_s = 0;
-  std::string stage;
-  double time_in_stage_s = 0;
-  double error_norm = 0;
-  std::map<std::string, Transform> T_base;        // believed frames (pose in base)
-  std::map<std::string, Transform> T_world_true;  // simulator truth (may be empty)
-  std::map<std::string, double> truth_scalars;
-  Value features = Value::Map();
-  Value errors = Value::Map();
-  Command command;
-  uint32_t safety_flags = 0;
-  std::map<std::string, QImage> images;           // latest converted frame per camera
-  // The mark's model (task.target.mark_size_mm about the believed valve frame)
-  // projected through each head camera's believed model: real pixels, 4 corners.
-  std::map<std::string, std::vector<Eigen::Vector2d>> reprojected_mark;
-  bool images_fresh = false;                      // images changed since last take
+struct Snapshot : RunSnapshot {
+  std::map<std::string, QImage> images;  // latest converted frame per camera
+  bool images_fresh = false;             // images changed since last take
 };
 
 struct SessionEvent {
@@ -64,17 +48,17 @@ class EngineSession {
   const std::vector<StageSpec>& stages() const { return stages_; }
   const Value& task() const { return task_; }
 
-  void Start();
-  void Pause();
-  void Step();
-  void Abort(const std::string& reason = "operator abort (console)");
-  void Reset();
+  void Start() { engine_->Start(); }
+  void Pause() { engine_->Pause(); }
+  void Step() { engine_->Step(); }  // pauses, then one cycle
+  void Abort(const std::string& reason = "operator abort (console)") { engine_->Abort(reason); }
+  void Reset() { engine_->Reset(seed_); }
   // 1 = real time, N = N times faster, <= 0 = as fast as possible.
-  void SetSpeed(double factor);
+  void SetSpeed(double factor) { pacing_->SetSpeedFactor(factor); }
 
-  EngineState state() const;
-  bool paused() const { return !running_.load(); }
-  // Latest command applied (copied under the engine's cycle; for tests).
+  EngineState state() const { return engine_->state(); }
+  bool paused() const { return state() == EngineState::kPaused; }
+  // Latest command applied (copied on the engine's thread; for tests).
   Command last_command() const;
 
   std::optional<Snapshot> TakeSnapshot();
@@ -85,24 +69,18 @@ class EngineSession {
 
  private:
   class Subscriber;
-  void WorkerLoop();
 
   std::string scenario_name_;
   uint64_t seed_;
+  std::shared_ptr<PacedClock> pacing_;
   std::unique_ptr<Engine> engine_;
   std::vector<StageSpec> stages_;
   Value task_ = Value::Map();
+  Eigen::Vector2d mark_size_mm_{100, 100};  // task.target.mark_size_mm
   std::shared_ptr<Subscriber> subscriber_;
-
   std::thread worker_;
-  mutable std::mutex mutex_;
-  std::condition_variable wake_;
-  std::atomic<bool> quit_{false}, running_{false}, abort_pending_{false}, reset_pending_{false};
-  std::atomic<int> steps_{0};
-  std::atomic<double> speed_{1.0};
-  std::atomic<bool> finished_{false};
 
-  std::mutex data_mutex_;
+  mutable std::mutex data_mutex_;
   std::optional<Snapshot> latest_;
   std::deque<SessionEvent> events_;
   Command last_command_;

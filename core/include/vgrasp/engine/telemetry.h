@@ -22,6 +22,7 @@ enum SafetyFlag : uint32_t {
   kClampWorkspace = 1u << 3,
   kSafetyAbort = 1u << 4,
   kNonFiniteCommand = 1u << 5,
+  kNonFiniteObservation = 1u << 6,  // a joint reading was NaN/Inf: that chain held still
 };
 
 struct Telemetry {

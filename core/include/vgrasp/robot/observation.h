@@ -47,7 +47,9 @@ struct Observation {
   std::map<std::string, CameraFrame> cameras;
 };
 
-enum class GripperCommand { kHold, kOpen, kClose };
+// kHold keeps the last open/close order going (a closing gripper goes on
+// closing); kStop halts the fingers where they are (abort, command timeout).
+enum class GripperCommand { kHold, kOpen, kClose, kStop };
 
 // Joint-level command, what a real robot takes. Velocities; the safety layer
 // clamps every field before the backend sees it.
@@ -59,6 +61,8 @@ struct Command {
   std::array<GripperCommand, 2> gripper = {GripperCommand::kHold, GripperCommand::kHold};
 
   static Command Zero(int arm_dof = 6);
+  // Every velocity zero and both grippers kStop: the robot holds where it is.
+  static Command Stop(int arm_dof = 6);
   bool IsZero() const;
 };
 

@@ -5,6 +5,12 @@
 // and Advance(dt). A simulated backend advances its own simulated clock; a real
 // one waits on the wall clock. Ground truth is offered only for scoring and
 // display (nothing in the pipeline may read it).
+//
+// Command timeout (part of the contract): a command holds for at most the
+// backend's `command_timeout_s` of its own time after the Apply() that sent it;
+// with no newer Apply() by then, every actuator stops (velocities zero, grippers
+// stopped where they are) until the next one — a paused, hung or dead engine
+// must not leave the robot moving. A backend keeps a CommandTimeout for this.
 #pragma once
 
 #include <map>
@@ -45,6 +51,27 @@ struct CameraHint {
   bool operator!=(const CameraHint& o) const { return !(*this == o); }
 };
 
+// The command timeout's bookkeeping: call Applied() in Apply() and Expires(dt)
+// as each Advance(dt) begins; while it returns true, drive Command::Stop instead
+// of the last command. timeout_s <= 0: never (only for hand-driven tests).
+class CommandTimeout {
+ public:
+  static constexpr double kDefaultS = 0.1;  // ten 100 Hz control cycles
+  explicit CommandTimeout(double timeout_s = kDefaultS) : timeout_s_(timeout_s) {}
+  void Applied() { since_apply_s_ = 0; }
+  bool Expires(double dt_s) {
+    // The slack keeps ten 0.01 s steps (summing to 0.0999…) inside a 0.1 s timeout.
+    const bool expired = timeout_s_ > 0 && since_apply_s_ >= timeout_s_ - 1e-9;
+    since_apply_s_ += dt_s;
+    return expired;
+  }
+  double timeout_s() const { return timeout_s_; }
+
+ private:
+  double timeout_s_;
+  double since_apply_s_ = 0;
+};
+
 class RobotBackend : public Component {
  public:
   static constexpr const char* kKind = kind::kRobotBackend;
@@ -53,7 +80,8 @@ class RobotBackend : public Component {
   // Back to the initial state (the scenario's), with a random seed.
   virtual void Reset(uint64_t seed) = 0;
   virtual Observation Observe() = 0;
-  // Apply a (already safety-clamped) command for the coming cycle.
+  // Apply a (already safety-clamped) command for the coming cycle (it expires
+  // after the command timeout, see above).
   virtual void Apply(const Command& command) = 0;
   // Let dt_s pass (simulate or wait).
   virtual void Advance(double dt_s) = 0;
