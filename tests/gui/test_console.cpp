@@ -189,7 +189,11 @@ class ConsoleTest : public QObject {
     // The snapshot says what the engine says.
     session.Step();
     std::optional<vgrasp::ui::Snapshot> snap;
-    QTRY_VERIFY_WITH_TIMEOUT((snap = session.TakeSnapshot()).has_value(), 20000);
+    auto take = [&] {  // QTRY_* evaluates its expression once more at the end
+      if (auto s = session.TakeSnapshot()) snap = std::move(s);
+      return snap.has_value();
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(take(), 20000);
     QCOMPARE(snap->state, vgrasp::EngineState::kPaused);
     // Abort while paused stops the robot; Reset goes back to idle.
     session.Abort();
