@@ -1,18 +1,19 @@
-// Perception benchmarks (issue 6), recorded in docs/benchmarks.md:
-//  1. accuracy vs distance / tilt / image noise for every pose estimator side by
-//     side (median and 90th percentile rotation and translation errors) and the
-//     Cramér–Rao bound of the stereo corner model at the detector's measured
-//     corner noise;
+// Perception benchmarks (issues 6 and 15), recorded in docs/benchmarks.md:
+//  1. accuracy vs distance / tilt / image noise on TWO image sources — the
+//     simulator's renders and the independent area-coverage renderer
+//     (tests/perception/stereo_sources.h) — for every registered pose_estimator
+//     (by name, so a new one appears by itself) and the peers of
+//     tests/perception/pose_peers.h (OpenCV IPPE and SQPnP on the left image, LM
+//     over both images, triangulation + Umeyama), all on the same detector
+//     quads; median rotation / translation errors, the Cramér–Rao bound of the
+//     corner measurement, and the ratios the issue's goals are stated in;
 //  2. the chapter's Table 3: 100 repeated noisy renders of one pose, spread of
-//     each estimator's results;
+//     each estimator's results (both sources);
 //  3. speed (Google Benchmark): detection + pose for one 768x576 stereo pair, and
 //     an OpenCV-only pipeline (inRange + findContours + approxPolyDP + solvePnP).
-// Images are SIMULATOR renders (plugins/sim renderer: ray cast through the
-// chapter's radial2 cameras, 16-sample box-filter anti-aliasing at edges,
-// Lambertian shading, Gaussian sensor noise): a red mark stuck on a textured grey
-// board, a textured wall behind, green / blue / grey clutter. The cameras are the
-// camera_models plugin's radial2 with the chapter's Table 1 values and eq. 47 rig.
-// Run: bench/bench_perception [--quick] [--no-accuracy] [benchmark flags]
+// The detection-robustness table is bench_perception_robustness.cpp.
+// Run: bench/bench_perception [--quick] [--no-accuracy] [--stereo-default NAME]
+//      [--mono-default NAME] [benchmark flags]
 #include <benchmark/benchmark.h>
 
 #include <opencv2/calib3d.hpp>
@@ -23,7 +24,8 @@
 #include <cstring>
 #include <random>
 
-#include "perception/sim_stereo.h"
+#include "perception/pose_peers.h"
+#include "perception/stereo_trial.h"
 #include "vgrasp/math/statistics.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/perception/feature_detector.h"
@@ -35,7 +37,10 @@ namespace {
 
 using namespace vgrasp::testing;
 
-const char* kEstimators[] = {"shape_constraint", "ippe", "stereo_triangulation", "shape_constraint_stereo"};
+// The defaults the goals are stated for (issue 15); --stereo-default /
+// --mono-default name others (e.g. a new default under a new name).
+std::string g_stereo_default = "shape_constraint_stereo";
+std::string g_mono_default = "shape_constraint";
 
 Registry& Reg() { return PerceptionRegistry(); }
 
@@ -51,203 +56,241 @@ Pair RenderPair(const Rig& rig, const Transform& T, double w, double h, double n
   return RenderSimPair(rig, T, w, h, noise, seed);
 }
 
-double CornerRms(const Quad& q, const std::array<Eigen::Vector2d, 4>& truth) {
-  double best = 1e18;
-  for (int s = 0; s < 4; ++s) {
-    double e = 0;
-    for (int i = 0; i < 4; ++i) e += (q.corners[(i + s) % 4] - truth[i]).squaredNorm();
-    best = std::min(best, e);
-  }
-  return best;  // sum of squares over 4 corners
+const std::vector<std::unique_ptr<StereoSource>>& Sources() {
+  static const auto v = BothStereoSources(Reg());
+  return v;
 }
 
+std::vector<std::string> EstimatorNames() {
+  std::vector<std::string> names;
+  for (const ComponentInfo& c : Reg().Components(PoseEstimator::kKind)) names.push_back(c.name);
+  return names;
+}
+
+// An accuracy column: one of our estimators or a peer, run on an observation.
+struct Method {
+  std::string name;
+  std::unique_ptr<PoseEstimator> ours;  // null for a peer
+  Peer peer = Peer::kIppeLeft;
+  std::optional<Transform> Run(const RectangleObservation& o) const {
+    if (ours) {
+      const PoseEstimate e = ours->Estimate(o);
+      return e.ok ? std::optional<Transform>(e.T_cam_rect) : std::nullopt;
+    }
+    const PeerEstimate e = RunPeer(peer, o);
+    return e.ok ? std::optional<Transform>(e.T_left_rect) : std::nullopt;
+  }
+};
+
+std::vector<Method> Methods() {
+  std::vector<Method> m;
+  for (const std::string& n : EstimatorNames()) m.push_back({n, Reg().Create<PoseEstimator>(n), Peer::kIppeLeft});
+  for (Peer p : AllPeers()) m.push_back({PeerName(p), nullptr, p});
+  return m;
+}
+
+int IndexOf(const std::vector<Method>& m, const std::string& name) {
+  for (size_t i = 0; i < m.size(); ++i)
+    if (m[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+double Rms(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x * x;
+  return v.empty() ? NAN : std::sqrt(s / v.size());
+}
+
+// RMS bound (rotation °, translation mm) of the corner measurement at the true
+// pose: σ²(JᵀJ)⁻¹ of CornerPoseCovariance, J the Jacobian of the 4 corners in
+// the left (and right) image w.r.t. the pose, σ the row's measured corner noise.
+std::pair<double, double> CornerBound(const StereoSource& src, const Transform& T, double w, double h, double sigma,
+                                      bool stereo) {
+  const Transform T_rl = src.T_right_left();
+  const Matrix6d C = stereo ? CornerPoseCovariance(T, w, h, src.left(), &src.right(), &T_rl, sigma)
+                            : CornerPoseCovariance(T, w, h, src.left(), nullptr, nullptr, sigma);
+  return {DegFromRad(std::sqrt(C.block<3, 3>(3, 3).trace())), std::sqrt(C.block<3, 3>(0, 0).trace())};
+}
+
+void PrintCorners(const StereoDetection& d) {
+  if (!d.observation) return (void)std::printf("message %s\n", d.message.c_str());
+  for (const Quad* q : {&*d.observation->left_quad, &*d.observation->right_quad})
+    for (const auto& c : q->corners) std::printf("corner %.17g %.17g\n", c.x(), c.y());
+}
+
+struct RowGoals {  // rows meeting each goal of issue 15, per source
+  int rows = 0, stereo_vs_peer_rot = 0, stereo_vs_peer_mm = 0, stereo_vs_crb_rot = 0, stereo_vs_crb_mm = 0,
+      mono_vs_ippe_rot = 0, mono_vs_ippe_mm = 0;
+};
+
 void AccuracyTable(bool quick) {
-  const Rig& rig = TheRig();
-  Value dp = Value::Map();
-  if (std::getenv("BENCH_EDGE_WINDOW")) dp.Set("edge_window_px", std::atof(std::getenv("BENCH_EDGE_WINDOW")));
-  auto det = Reg().Create<FeatureDetector>("rect_vertices", dp);
-  std::vector<std::unique_ptr<PoseEstimator>> est;
-  for (const char* n : kEstimators) est.push_back(Reg().Create<PoseEstimator>(n));
+  std::vector<Method> methods = Methods();
+  auto det = Reg().Create<FeatureDetector>("rect_vertices");
   const int trials = quick ? 6 : 50;
-  std::printf("\n## Accuracy (%d random poses per row: any tilt axis, roll ±10°, centre within ±4%% of the distance)\n", trials);
-  std::printf("rotation error deg: median / p90; translation error mm: median / p90; CRB = RMS bound of the\n"
-              "stereo corner model at the measured corner noise σc (px). Failures counted in 'fail'.\n\n");
-  std::printf("| size | dist mm | tilt° | noise | σc px | bias px | fail |");
-  for (const char* n : kEstimators) std::printf(" %s rot | %s mm |", n, n);
-  std::printf(" CRB rot | CRB mm | stereo/CRB rot | stereo/CRB mm |\n|");
-  for (int i = 0; i < 7 + 2 * 4 + 4; ++i) std::printf("---|");
-  std::printf("\n");
+  const int i_default = IndexOf(methods, g_stereo_default), i_mono = IndexOf(methods, g_mono_default);
+  const int i_ippe = IndexOf(methods, PeerName(Peer::kIppeLeft));
+  std::vector<int> stereo_peers, all_peers;
+  for (size_t i = 0; i < methods.size(); ++i)
+    if (!methods[i].ours) all_peers.push_back(static_cast<int>(i));
+  std::printf("\n## Accuracy on two image sources (%d random poses per row: any tilt axis, roll ±10°, centre within "
+              "±4%% of the distance; the same poses for both sources)\n", trials);
+  std::printf("cells: median rotation error ° / median translation error mm. σc: RMS corner error of the detector\n"
+              "(px per coordinate, 8 corners). CRB: RMS Cramér–Rao bound of 4 corners × 2 images (stereo) or the\n"
+              "left image's 4 (left) at noise σc. best peer = the lowest median among the %zu peers, per column.\n"
+              "stereo default: %s, mono default: %s.\n", all_peers.size(), g_stereo_default.c_str(),
+              g_mono_default.c_str());
   const std::vector<std::pair<double, double>> sizes = {{100, 100}, {140, 100}};
   const std::vector<double> dists = quick ? std::vector<double>{500, 2000} : std::vector<double>{500, 1000, 1500, 2000};
   const std::vector<double> tilts = quick ? std::vector<double>{0, 60} : std::vector<double>{0, 30, 60};
-  const std::vector<double> noises = std::vector<double>{2, 8};
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<double> U(-1, 1);
-  for (const auto& [w, h] : sizes)
-    for (double dist : dists)
-      for (double tilt : tilts)
-        for (double noise : noises) {
-          std::vector<std::vector<double>> rot(4), pos(4);
-          std::vector<double> crb_rot, crb_pos, stereo_rms_r, stereo_rms_p;
-          double corner_ss = 0, outward = 0;
-          int corner_n = 0, fail = 0;
-          std::vector<Transform> truths;
-          std::vector<RectangleObservation> observations;
-          for (int k = 0; k < trials; ++k) {
-            // Centred between the two optical axes (half the 93 mm baseline), so the
-            // mark stays inside both images at 0.5 m.
-            const Transform T = MarkPose(dist, RadFromDeg(tilt), M_PI * U(rng), RadFromDeg(10) * U(rng),
-                                         {46 + 0.04 * dist * U(rng), 0.04 * dist * U(rng)});
-            const Pair p = RenderPair(rig, T, w, h, noise, 1000 + k);
-            const Features fl = det->Detect(p.left_img, rig.left.get());
-            const Features fr = det->Detect(p.right_img, rig.right.get());
-            if (std::getenv("BENCH_CORNERS")) {  // bit-exact dump: identity checks of speed work
-              for (const Features* f : {&fl, &fr}) {
-                for (const Blob& b : f->blobs)
-                  std::printf("blob %.17g %.17g %.17g %.17g\n", b.centroid.x(), b.centroid.y(), b.area_px, b.angle_rad);
-                for (const Quad& q : f->quads)
-                  for (const auto& c : q.corners) std::printf("corner %.17g %.17g\n", c.x(), c.y());
-                std::printf("message %s\n", f->message.c_str());
-              }
-            }
-            if (fl.quads.empty() || fr.quads.empty()) {
-              ++fail;
-              continue;
-            }
-            corner_ss += CornerRms(fl.quads[0], TrueCorners(*rig.left, T, w, h)) +
-                         CornerRms(fr.quads[0], TrueCorners(*rig.right, rig.T_rl * T, w, h));
-            corner_n += 16;  // 8 corners x 2 coordinates
-            outward += OutwardOffset(fl.quads[0], TrueCorners(*rig.left, T, w, h)) +
-                       OutwardOffset(fr.quads[0], TrueCorners(*rig.right, rig.T_rl * T, w, h));
-            RectangleObservation obs;
-            obs.width_mm = w;
-            obs.height_mm = h;
-            obs.left = rig.left.get();
-            obs.right = rig.right.get();
-            obs.T_right_left = rig.T_rl;
-            obs.left_quad = fl.quads[0];
-            obs.right_quad = fr.quads[0];
-            truths.push_back(T);
-            observations.push_back(obs);
-          }
-          const double sigma_c = corner_n ? std::sqrt(corner_ss / corner_n) : NAN;
-          for (size_t k = 0; k < truths.size(); ++k) {
-            for (int e = 0; e < 4; ++e) {
-              const PoseEstimate r = est[e]->Estimate(observations[k]);
-              if (!r.ok) {
-                rot[e].push_back(180);
-                pos[e].push_back(1e4);
+  const std::vector<double> noises = {2, 8};
+  for (const auto& src : Sources()) {
+    std::printf("\n### source: %s\n\n| size | dist mm | tilt° | noise | σc px | fail |", src->name());
+    for (const Method& m : methods) std::printf(" %s |", m.name.c_str());
+    std::printf(" CRB stereo | CRB left | %s / best peer | %s RMS / CRB | %s / cv_ippe_left |\n|",
+                g_stereo_default.c_str(), g_stereo_default.c_str(), g_mono_default.c_str());
+    for (size_t i = 0; i < 6 + methods.size() + 5; ++i) std::printf("---|");
+    std::printf("\n");
+    RowGoals goals;
+    int row_index = 0;
+    for (const auto& [w, h] : sizes)
+      for (double dist : dists)
+        for (double tilt : tilts)
+          for (double noise : noises) {
+            std::mt19937 rng(42 + 1000 * row_index++);  // the row's poses: the same for every source
+            std::uniform_real_distribution<double> U(-1, 1);
+            std::vector<std::vector<double>> rot(methods.size()), pos(methods.size());
+            std::vector<Transform> truths;
+            std::vector<RectangleObservation> obs;
+            double corner_ss = 0;
+            int fail = 0;
+            ImageConditions cond;
+            cond.noise_sigma = noise;
+            for (int k = 0; k < trials; ++k) {
+              // Centred between the two optical axes (half the 93 mm baseline), so
+              // the mark stays inside both images at 0.5 m.
+              const Transform T = MarkPose(dist, RadFromDeg(tilt), M_PI * U(rng), RadFromDeg(10) * U(rng),
+                                           {46 + 0.04 * dist * U(rng), 0.04 * dist * U(rng)});
+              const StereoShot shot = src->Render(T, w, h, cond, 1000 + k);
+              const StereoDetection d = DetectStereo(*src, shot, *det, w, h);
+              if (std::getenv("BENCH_CORNERS")) PrintCorners(d);  // bit-exact dump: identity checks of speed work
+              if (!d.observation) {
+                ++fail;
                 continue;
               }
-              const PoseDifference d = CompareRectanglePoses(truths[k], r.T_cam_rect, w, h);
-              rot[e].push_back(DegFromRad(d.rotation_rad));
-              pos[e].push_back(d.translation_mm);
-              if (e == 3 && std::getenv("BENCH_DUMP")) {
-                Value pv = Value::Map();
-                pv.Set("refine_edges", false);
-                static auto corner_only = Reg().Create<PoseEstimator>("shape_constraint_stereo", pv);
-                const PoseEstimate rc = corner_only->Estimate(observations[k]);
-                const PoseDifference dc = CompareRectanglePoses(truths[k], rc.T_cam_rect, w, h);
-                const Matrix6d C1 = CornerPoseCovariance(truths[k], w, h, *rig.left, rig.right.get(), &rig.T_rl, sigma_c);
-                std::printf("   trial %zu: edges %.3f deg %.3f mm | corners %.3f deg %.3f mm | crb %.3f deg | flags",
-                            k, DegFromRad(d.rotation_rad), d.translation_mm, DegFromRad(dc.rotation_rad),
-                            dc.translation_mm, DegFromRad(std::sqrt(C1.block<3, 3>(3, 3).trace())));
-                for (const auto& f : r.flags) std::printf(" %s", f.c_str());
-                std::printf(" | edge rms %.3f %.3f | corner err", observations[k].left_quad->edge_rms_px, observations[k].right_quad->edge_rms_px);
-                const auto tl = TrueCorners(*rig.left, truths[k], w, h);
-                const auto tr = TrueCorners(*rig.right, rig.T_rl * truths[k], w, h);
-                for (int side = 0; side < 2; ++side) {
-                  const Quad& q = side ? *observations[k].right_quad : *observations[k].left_quad;
-                  const auto& t = side ? tr : tl;
-                  for (int i = 0; i < 4; ++i) {
-                    double dm = 1e9;
-                    for (int j = 0; j < 4; ++j) dm = std::min(dm, (q.corners[i] - t[j]).norm());
-                    std::printf(" %.3f", dm);
-                  }
-                  std::printf(" |");
-                }
-                std::printf("\n");
-              }
+              corner_ss += d.corner_ss_px2;
+              truths.push_back(T);
+              obs.push_back(*d.observation);
             }
-            const Matrix6d C = CornerPoseCovariance(truths[k], w, h, *rig.left, rig.right.get(), &rig.T_rl, sigma_c);
-            crb_rot.push_back(DegFromRad(std::sqrt(C.block<3, 3>(3, 3).trace())));
-            crb_pos.push_back(std::sqrt(C.block<3, 3>(0, 0).trace()));
+            const double sigma_c = truths.empty() ? NAN : std::sqrt(corner_ss / (16.0 * truths.size()));
+            std::vector<double> crb_r, crb_t, crbl_r, crbl_t;
+            for (size_t k = 0; k < truths.size(); ++k) {
+              for (size_t e = 0; e < methods.size(); ++e) {
+                const auto T = methods[e].Run(obs[k]);
+                if (!T) {  // a failed estimate counts as a gross error
+                  rot[e].push_back(180), pos[e].push_back(1e4);
+                  continue;
+                }
+                const PoseDifference d = CompareRectanglePoses(truths[k], *T, w, h);
+                rot[e].push_back(DegFromRad(d.rotation_rad));
+                pos[e].push_back(d.translation_mm);
+              }
+              const auto bs = CornerBound(*src, truths[k], w, h, sigma_c, true);
+              const auto bl = CornerBound(*src, truths[k], w, h, sigma_c, false);
+              crb_r.push_back(bs.first), crb_t.push_back(bs.second);
+              crbl_r.push_back(bl.first), crbl_t.push_back(bl.second);
+            }
+            std::printf("| %gx%g | %g | %g | %g | %.3f | %d |", w, h, dist, tilt, noise, sigma_c, fail);
+            for (size_t e = 0; e < methods.size(); ++e)
+              std::printf(" %.3f / %.3f |", Quantile(rot[e], 0.5), Quantile(pos[e], 0.5));
+            double peer_r = 1e300, peer_t = 1e300;
+            for (int p : all_peers) {
+              peer_r = std::min(peer_r, Quantile(rot[p], 0.5));
+              peer_t = std::min(peer_t, Quantile(pos[p], 0.5));
+            }
+            const double cr = Rms(crb_r), ct = Rms(crb_t);
+            std::printf(" %.3f / %.3f | %.3f / %.3f |", cr, ct, Rms(crbl_r), Rms(crbl_t));
+            if (i_default >= 0) {
+              const double rr = Quantile(rot[i_default], 0.5) / peer_r, rt = Quantile(pos[i_default], 0.5) / peer_t;
+              const double br = Rms(rot[i_default]) / cr, bt = Rms(pos[i_default]) / ct;
+              std::printf(" %.2f / %.2f | %.2f / %.2f |", rr, rt, br, bt);
+              goals.stereo_vs_peer_rot += rr <= 0.8, goals.stereo_vs_peer_mm += rt <= 0.8;
+              goals.stereo_vs_crb_rot += br <= 1.2, goals.stereo_vs_crb_mm += bt <= 1.2;
+            } else {
+              std::printf(" — | — |");
+            }
+            if (i_mono >= 0 && i_ippe >= 0) {
+              const double mr = Quantile(rot[i_mono], 0.5) / Quantile(rot[i_ippe], 0.5);
+              const double mt = Quantile(pos[i_mono], 0.5) / Quantile(pos[i_ippe], 0.5);
+              std::printf(" %.2f / %.2f |\n", mr, mt);
+              goals.mono_vs_ippe_rot += mr <= 1.0, goals.mono_vs_ippe_mm += mt <= 1.0;
+            } else {
+              std::printf(" — |\n");
+            }
+            ++goals.rows;
+            std::fflush(stdout);
           }
-          auto rms = [](const std::vector<double>& v) {
-            double s = 0;
-            for (double x : v) s += x * x;
-            return v.empty() ? NAN : std::sqrt(s / v.size());
-          };
-          std::printf("| %gx%g | %g | %g | %g | %.3f | %+.4f | %d |", w, h, dist, tilt, noise, sigma_c,
-                      corner_n ? outward / (corner_n / 8) : NAN, fail);
-          for (int e = 0; e < 4; ++e)
-            std::printf(" %.3f / %.3f | %.3f / %.3f |", Quantile(rot[e], 0.5), Quantile(rot[e], 0.9),
-                        Quantile(pos[e], 0.5), Quantile(pos[e], 0.9));
-          const double cr = rms(crb_rot), cp = rms(crb_pos);
-          std::printf(" %.3f | %.3f | %.2f | %.2f |\n", cr, cp, rms(rot[3]) / cr, rms(pos[3]) / cp);
-          std::fflush(stdout);
-        }
+    std::printf("\nsource %s, rows meeting the issue-15 goals (of %d): %s ≤ 0.8× best peer: rotation %d, "
+                "translation %d; %s RMS ≤ 1.2× CRB: rotation %d, translation %d; %s ≤ 1.0× cv_ippe_left: "
+                "rotation %d, translation %d\n",
+                src->name(), goals.rows, g_stereo_default.c_str(), goals.stereo_vs_peer_rot, goals.stereo_vs_peer_mm,
+                goals.stereo_vs_crb_rot, goals.stereo_vs_crb_mm, g_mono_default.c_str(), goals.mono_vs_ippe_rot,
+                goals.mono_vs_ippe_mm);
+  }
+}
+
+// One estimator's spread over repeated renders of one pose (errors in the rect frame).
+void Table3Row(const std::string& name, const std::vector<RectangleObservation>& obs, const Transform& T) {
+  auto est = Reg().Create<PoseEstimator>(name);
+  std::vector<Twist> xi;
+  double er = 0, ep = 0;
+  for (const auto& o : obs) {
+    RectangleObservation oo = o;
+    oo.prior_T_cam_rect = T;
+    const PoseEstimate r = est->Estimate(oo);
+    if (!r.ok) continue;
+    xi.push_back(LogSe3(T.inverse() * r.T_cam_rect));
+    const PoseDifference d = ComparePoses(T, r.T_cam_rect);
+    er += DegFromRad(d.rotation_rad);
+    ep += d.translation_mm;
+  }
+  Twist mean = Twist::Zero();
+  for (const auto& x : xi) mean += x;
+  mean /= static_cast<double>(xi.size());
+  Twist var = Twist::Zero();
+  double maxdev = 0;
+  for (const auto& x : xi) {
+    var += (x - mean).cwiseAbs2();
+    maxdev = std::max(maxdev, (x.tail<3>() - mean.tail<3>()).norm());
+  }
+  var /= static_cast<double>(xi.size());
+  const Twist sd = var.cwiseSqrt();
+  std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f |\n", name.c_str(), sd(0), sd(1),
+              sd(2), DegFromRad(sd(3)), DegFromRad(sd(4)), DegFromRad(sd(5)), DegFromRad(maxdev), er / xi.size(),
+              ep / xi.size());
 }
 
 void Table3(bool quick) {
-  const Rig& rig = TheRig();
   auto det = Reg().Create<FeatureDetector>("rect_vertices");
   const Transform T = MarkPose(900, RadFromDeg(20), RadFromDeg(30), RadFromDeg(5), {20, -15});
   const int reps = quick ? 20 : 100;
-  std::printf("\n## Table 3 style: %d noisy renders (noise 4 grey levels) of one pose, 100x100 mm at 900 mm, tilt 20°\n",
-              reps);
-  std::printf("std over the repeats of x, y, z (mm) and of the rotation about the rect x, y, z axes (deg);\n"
-              "max-min spread of the rotation angle to the mean (deg)\n\n");
-  std::printf("| estimator | std x | std y | std z | std rx | std ry | std rz | max rot dev | mean rot err | mean pos err |\n"
-              "|---|---|---|---|---|---|---|---|---|---|\n");
-  std::vector<RectangleObservation> obs;
-  for (int k = 0; k < reps; ++k) {
-    const Pair p = RenderPair(rig, T, 100, 100, 4, 5000 + k);
-    const Features fl = det->Detect(p.left_img, rig.left.get());
-    const Features fr = det->Detect(p.right_img, rig.right.get());
-    if (fl.quads.empty() || fr.quads.empty()) continue;
-    RectangleObservation o;
-    o.left = rig.left.get();
-    o.right = rig.right.get();
-    o.T_right_left = rig.T_rl;
-    o.left_quad = fl.quads[0];
-    o.right_quad = fr.quads[0];
-    obs.push_back(o);
-  }
-  for (const char* name : kEstimators) {
-    auto est = Reg().Create<PoseEstimator>(name);
-    std::vector<Twist> xi;
-    double er = 0, ep = 0;
-    for (const auto& o : obs) {
-      RectangleObservation oo = o;
-      oo.prior_T_cam_rect = T;
-      const PoseEstimate r = est->Estimate(oo);
-      if (!r.ok) continue;
-      xi.push_back(LogSe3(T.inverse() * r.T_cam_rect));  // error in the rect frame
-      const PoseDifference d = ComparePoses(T, r.T_cam_rect);
-      er += DegFromRad(d.rotation_rad);
-      ep += d.translation_mm;
+  ImageConditions cond;
+  cond.noise_sigma = 4;
+  for (const auto& src : Sources()) {
+    std::printf("\n## Table 3 style, source %s: %d noisy renders (noise 4 grey levels) of one pose, 100x100 mm at "
+                "900 mm, tilt 20°\n", src->name(), reps);
+    std::printf("std over the repeats of x, y, z (mm) and of the rotation about the rect x, y, z axes (deg);\n"
+                "largest rotation deviation from the mean (deg); mean errors against the truth\n\n");
+    std::printf("| estimator | std x | std y | std z | std rx | std ry | std rz | max rot dev | mean rot err | "
+                "mean pos err |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    std::vector<RectangleObservation> obs;
+    for (int k = 0; k < reps; ++k) {
+      const StereoDetection d = DetectStereo(*src, src->Render(T, 100, 100, cond, 5000 + k), *det, 100, 100);
+      if (d.observation) obs.push_back(*d.observation);
     }
-    Twist mean = Twist::Zero();
-    for (const auto& x : xi) mean += x;
-    mean /= static_cast<double>(xi.size());
-    Twist var = Twist::Zero();
-    double maxdev = 0;
-    for (const auto& x : xi) {
-      var += (x - mean).cwiseAbs2();
-      maxdev = std::max(maxdev, (x.tail<3>() - mean.tail<3>()).norm());
-    }
-    var /= static_cast<double>(xi.size());
-    const Twist sd = var.cwiseSqrt();
-    const Eigen::Vector3d tsd = (T.linear() * Eigen::Vector3d(sd(0), sd(1), sd(2))).cwiseAbs();
-    (void)tsd;
-    std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f |\n", name, sd(0), sd(1), sd(2),
-                DegFromRad(sd(3)), DegFromRad(sd(4)), DegFromRad(sd(5)), DegFromRad(maxdev), er / xi.size(),
-                ep / xi.size());
+    for (const std::string& name : EstimatorNames()) Table3Row(name, obs, T);
+    std::fflush(stdout);
   }
-  std::fflush(stdout);
 }
-
 
 // Diagnostic (--diag): axis-aligned fronto-parallel square, noise 8; compares
 // the detector's left-edge position with a plain row-wise area crossing on the
@@ -352,7 +395,7 @@ BENCHMARK_CAPTURE(BM_Estimate, shape_constraint_stereo, "shape_constraint_stereo
 
 void BM_FullPipelineStereoPair(benchmark::State& st) {
   auto det = Reg().Create<FeatureDetector>("rect_vertices");
-  auto est = Reg().Create<PoseEstimator>("shape_constraint_stereo");
+  auto est = Reg().Create<PoseEstimator>(g_stereo_default);
   auto& f = Speed();
   for (auto _ : st) {
     RectangleObservation o;
@@ -420,6 +463,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--no-accuracy")) accuracy = false;
+    else if (!std::strcmp(argv[i], "--stereo-default") && i + 1 < argc) vgrasp::g_stereo_default = argv[++i];
+    else if (!std::strcmp(argv[i], "--mono-default") && i + 1 < argc) vgrasp::g_mono_default = argv[++i];
     else if (!std::strcmp(argv[i], "--diag")) {
       vgrasp::Diag();
       return 0;

@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "perception/image_conditions.h"
 #include "perception/perception_fixtures.h"
 #include "renderer.h"
 #include "scene.h"
@@ -97,6 +98,51 @@ inline SimPair RenderSimPair(const SimRig& rig, const Transform& T, double w, do
   p.left_img = sim::Render(scene, rig.table_l, Transform::Identity(), o);
   o.frame_index = 1;
   p.right_img = sim::Render(scene, rig.table_r, rig.T_rl.inverse(), o);
+  p.left = cv::Mat(p.left_img.height, p.left_img.width, CV_8UC3, p.left_img.data());
+  p.right = cv::Mat(p.right_img.height, p.right_img.width, CV_8UC3, p.right_img.data());
+  return p;
+}
+
+// The same pair under other imaging conditions (image_conditions.h): lighting =
+// the renderer's exposure; the colour cast multiplies every albedo and the
+// background (an illuminant of that colour); motion blur = the camera moving
+// along its x axis during the exposure, centred on the pose, by the distance
+// that moves the mark `motion_blur_px` in the left image (21 steps); the
+// occluding strip and the second red disc are the independent renderer's
+// (independent_renderer.cpp, SceneLayers), as scene primitives.
+inline SimPair RenderSimPair(const SimRig& rig, const Transform& T, double w, double h, const ImageConditions& c,
+                             unsigned seed) {
+  sim::Scene scene = MarkScene(T, w, h);
+  const Eigen::Vector3f cast = c.cast_rgb.cast<float>();
+  const double m = std::min(w, h);
+  if (c.second_red_object)
+    scene.AddDisc("red_disc", T * MakeTransform(Eigen::Matrix3d::Identity(), {0, h / 2 + 0.45 * m, -0.5}), 0.3 * m,
+                  sim::Material::Solid({0.75f, 0.1f, 0.1f}));
+  if (c.occluded_side_fraction > 0)
+    scene.AddRect("occluder", T * MakeTransform(Eigen::Matrix3d::Identity(), {0, -h / 2, -1.0}),
+                  c.occluded_side_fraction * w / 2, 0.12 * h, sim::Material::Solid({0.45f, 0.45f, 0.45f}));
+  for (sim::Primitive& p : scene.primitives()) {
+    p.material.albedo = p.material.albedo.cwiseProduct(cast);
+    p.material.albedo2 = p.material.albedo2.cwiseProduct(cast);
+  }
+  scene.background = scene.background.cwiseProduct(cast);
+  sim::RenderOptions o;
+  o.noise_sigma = c.noise_sigma;
+  o.exposure = c.lighting;
+  o.seed = seed;
+  const Eigen::Vector3d half_shift(0.5 * c.motion_blur_px * T.translation().z() / rig.left->K()(0, 0), 0, 0);
+  const Transform start = MakeTransform(Eigen::Matrix3d::Identity(), -half_shift);
+  const Transform end = MakeTransform(Eigen::Matrix3d::Identity(), half_shift);
+  if (c.motion_blur_px > 0) o.blur_steps = 21;
+  SimPair p;
+  for (int side = 0; side < 2; ++side) {
+    o.frame_index = side;
+    const Transform T_world_cam = side ? rig.T_rl.inverse() : Transform::Identity();
+    const Transform T_start = T_world_cam * start, T_end = T_world_cam * end;
+    Image img = c.motion_blur_px > 0 ? sim::Render(scene, side ? rig.table_r : rig.table_l, T_start, o, &T_end)
+                                     : sim::Render(scene, side ? rig.table_r : rig.table_l, T_world_cam, o);
+    (side ? p.right_img : p.left_img) = std::move(img);
+  }
   p.left = cv::Mat(p.left_img.height, p.left_img.width, CV_8UC3, p.left_img.data());
   p.right = cv::Mat(p.right_img.height, p.right_img.width, CV_8UC3, p.right_img.data());
   return p;
