@@ -63,11 +63,18 @@ class SimStereoSource : public StereoSource {
   SimRig rig_;
 };
 
-// The chapter's rig as its rig file states it (resources/rigs/chapter2007.yaml,
-// through Registry::Default()'s camera_models plugin).
+// The chapter's rig as its rig file states it (resources/rigs/chapter2007.yaml);
+// its cameras come from this build's camera_models plugin, loaded into
+// Registry::Default() (which the rig reader uses) when not there yet.
+inline StereoRig ChapterRigFromFile() {
+  if (!Registry::Default().Find(CameraModel::kKind, "radial2"))
+    Registry::Default().LoadFile(std::string(VGRASP_PLUGIN_DIR) + "/camera_models.so");
+  return LoadStereoRig("chapter2007");
+}
+
 class IndependentStereoSourceAdapter : public StereoSource {
  public:
-  IndependentStereoSourceAdapter() : src_(LoadStereoRig("chapter2007")) {}
+  IndependentStereoSourceAdapter() : src_(ChapterRigFromFile()) {}
   const char* name() const override { return "independent"; }
   const CameraModel& left() const override { return src_.rig().left(); }
   const CameraModel& right() const override { return src_.rig().right(); }

@@ -8,6 +8,7 @@
 
 #include "perception/independent_renderer.h"
 #include "perception/perception_fixtures.h"
+#include "perception/stereo_sources.h"
 #include "vgrasp/camera/rig_file.h"
 #include "vgrasp/perception/rectangle_pose.h"
 
@@ -108,7 +109,7 @@ TEST(PolygonCoverage, AgreesWithDensePointSamplingInEveryPixel) {
 
 // The chapter rig's left camera (radial2: the outline of a straight side is curved).
 const CameraModel& LeftCamera() {
-  static const StereoRig rig = LoadStereoRig("chapter2007");
+  static const StereoRig rig = ChapterRigFromFile();
   return rig.left();
 }
 
@@ -173,7 +174,7 @@ TEST(IndependentRenderer, CoverageOfTheDistortedMarkMatchesRayCasting) {
 }
 
 TEST(IndependentRenderer, LightingAndCastScaleTheMarkAndGroundTruthIsBothCameras) {
-  const StereoRig rig = LoadStereoRig("chapter2007");
+  const StereoRig rig = ChapterRigFromFile();
   IndependentStereoSource src(rig);
   IndependentScene s;
   s.T_left_rect = MarkPose(800, 0.3, 0.5, 0, {46, 0});

@@ -95,16 +95,22 @@ struct Checked {
 };
 
 // Factors: the largest median/bound ratio measured over the three cases on
-// either source (2026-12-20, in brackets: sim, independent), times ~1.5 for the
-// sampling spread of a 12-pose median (±25 % at 1σ for a χ-like error) — so a
-// failure means a real loss of accuracy, not an unlucky draw.
+// either source (2026-12-20; in the comments: sim, independent), times ~1.5 for
+// the sampling spread of a 12-pose median (±25 % at 1σ for a χ-like error),
+// rounded up — so a failure means a real loss of accuracy, not an unlucky draw.
+// Translation ratios below 1 are expected: the bound treats the 8 corners as
+// independent, but a detector's adjacent corners share a fitted side
+// (docs/benchmarks.md, "Perception"). The monocular chapter closed form and the
+// triangulation's rotation are far from the bound at 1–1.5 m and 30–50° tilt:
+// their factors only guard against getting worse.
 const Checked kChecked[] = {
-    {"shape_constraint_stereo", true, 0, 0},
-    {"stereo_triangulation", true, 0, 0},
-    {"ippe", false, 0, 0},
-    {"shape_constraint", false, 0, 0},
-    {"lm_stereo", true, 0, 0},
-    {"cv_ippe_left", false, 0, 0},
+    {"shape_constraint_stereo", true, 1.4, 0.85},  // rot 0.81 / 0.92, mm 0.55 / 0.54
+    {"stereo_triangulation", true, 24, 1.6},       // rot 9.3 / 16.1, mm 1.05 / 0.95
+    {"ippe", false, 2.5, 1.4},                     // rot 1.67 / 1.37, mm 0.81 / 0.91
+    {"shape_constraint", false, 18, 13},           // rot 12.0 / 9.2, mm 8.0 / 8.6
+    {"lm_stereo", true, 1.7, 0.95},                // rot 0.98 / 1.10, mm 0.62 / 0.58
+    {"cv_ippe_left", false, 2.5, 1.4},             // = ippe (both OpenCV's IPPE on the same corners)
+    // A new default: {"<name>", true, <factor>, <factor>}, e.g. 1.2 for the goal.
 };
 
 std::optional<Transform> RunByName(const std::string& name, const RectangleObservation& obs) {
