@@ -4,7 +4,9 @@
 // side partly occluded, 5 px motion blur, a second red object and sensor noise
 // up to σ = 12. Per condition: detections, gross errors, median pose error of
 // the successes, and the detector's status message when it refuses.
-// Run: bench/bench_perception_robustness [--quick] [--stereo-default NAME]
+// Run: bench/bench_perception_robustness [--quick] [--stereo-default NAME] [--save DIR]
+#include <opencv2/imgcodecs.hpp>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -58,7 +60,13 @@ std::string ReasonPattern(const std::string& m) {
   return std::regex_replace(std::regex_replace(m, blob, ""), number, "#");
 }
 
-void Run(bool quick, const std::string& stereo_default) {
+// --save DIR: the first pose's left image per source and condition, for a look.
+void SaveLeft(const std::string& dir, const StereoSource& src, size_t condition, const StereoShot& shot) {
+  const cv::Mat m(shot.left.height, shot.left.width, CV_8UC3, const_cast<uint8_t*>(shot.left.data()));
+  cv::imwrite(dir + "/" + src.name() + "_" + std::to_string(condition) + ".png", m);
+}
+
+void Run(bool quick, const std::string& stereo_default, const std::string& save_dir) {
   Registry& reg = PerceptionRegistry();
   const auto sources = BothStereoSources(reg);
   auto det = reg.Create<FeatureDetector>("rect_vertices");
@@ -80,13 +88,16 @@ void Run(bool quick, const std::string& stereo_default) {
   for (const auto& src : sources) {
     std::printf("\n### source: %s\n\n| condition | detected | gross | rot ° | mm | σc px | failure reasons |\n"
                 "|---|---|---|---|---|---|---|\n", src->name());
-    for (const Condition& cond : Conditions()) {
+    const std::vector<Condition> conditions = Conditions();
+    for (size_t ci = 0; ci < conditions.size(); ++ci) {
+      const Condition& cond = conditions[ci];
       int detected = 0, gross = 0;
       double corner_ss = 0;
       std::vector<double> rot, pos;
       std::map<std::string, int> reasons;
       for (int k = 0; k < n; ++k) {
         const StereoShot shot = src->Render(poses[k], 100, 100, cond.c, 3000 + k);
+        if (k == 0 && !save_dir.empty()) SaveLeft(save_dir, *src, ci, shot);
         const StereoDetection d = DetectStereo(*src, shot, *det, 100, 100);
         if (!d.observation) {
           const std::string p = ReasonPattern(d.message);
@@ -126,11 +137,12 @@ void Run(bool quick, const std::string& stereo_default) {
 
 int main(int argc, char** argv) {
   bool quick = false;
-  std::string stereo_default = "shape_constraint_stereo";
+  std::string stereo_default = "shape_constraint_stereo", save_dir;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--stereo-default") && i + 1 < argc) stereo_default = argv[++i];
+    else if (!std::strcmp(argv[i], "--save") && i + 1 < argc) save_dir = argv[++i];
   }
-  vgrasp::Run(quick, stereo_default);
+  vgrasp::Run(quick, stereo_default, save_dir);
   return 0;
 }
