@@ -233,7 +233,7 @@ void AccuracyTable(bool quick) {
                 "translation %d; %s RMS ≤ 1.2× CRB: rotation %d, translation %d; %s ≤ 1.0× cv_ippe_left: "
                 "rotation %d, translation %d\n",
                 src->name(), goals.rows, g_stereo_default.c_str(), goals.stereo_vs_peer_rot, goals.stereo_vs_peer_mm,
-                goals.stereo_vs_crb_rot, goals.stereo_vs_crb_mm, g_mono_default.c_str(), goals.mono_vs_ippe_rot,
+                g_stereo_default.c_str(), goals.stereo_vs_crb_rot, goals.stereo_vs_crb_mm, g_mono_default.c_str(), goals.mono_vs_ippe_rot,
                 goals.mono_vs_ippe_mm);
   }
 }
