@@ -13,7 +13,8 @@
 //     an OpenCV-only pipeline (inRange + findContours + approxPolyDP + solvePnP).
 // The detection-robustness table is bench_perception_robustness.cpp.
 // Run: bench/bench_perception [--quick] [--no-accuracy] [--stereo-default NAME]
-//      [--mono-default NAME] [benchmark flags]
+//      [--mono-default NAME] [--source sim|independent] [--size WxH] [--dist MM]
+//      [benchmark flags] (the row filters only split a long run over processes)
 #include <benchmark/benchmark.h>
 
 #include <opencv2/calib3d.hpp>
@@ -41,6 +42,10 @@ using namespace vgrasp::testing;
 // --mono-default name others (e.g. a new default under a new name).
 std::string g_stereo_default = "shape_constraint_stereo";
 std::string g_mono_default = "shape_constraint";
+// --source NAME / --size WxH: only that image source / mark size (rows keep their
+// poses: a row's seed is its index in the full table).
+std::string g_only_source, g_only_size;
+double g_only_dist_mm = 0;  // --dist MM: only rows at that distance
 
 Registry& Reg() { return PerceptionRegistry(); }
 
@@ -144,6 +149,7 @@ void AccuracyTable(bool quick) {
   const std::vector<double> tilts = quick ? std::vector<double>{0, 60} : std::vector<double>{0, 30, 60};
   const std::vector<double> noises = {2, 8};
   for (const auto& src : Sources()) {
+    if (!g_only_source.empty() && g_only_source != src->name()) continue;
     std::printf("\n### source: %s\n\n| size | dist mm | tilt° | noise | σc px | fail |", src->name());
     for (const Method& m : methods) std::printf(" %s |", m.name.c_str());
     std::printf(" CRB stereo | CRB left | %s / best peer | %s RMS / CRB | %s / cv_ippe_left |\n|",
@@ -157,6 +163,10 @@ void AccuracyTable(bool quick) {
         for (double tilt : tilts)
           for (double noise : noises) {
             std::mt19937 rng(42 + 1000 * row_index++);  // the row's poses: the same for every source
+            char size_name[32];
+            std::snprintf(size_name, sizeof size_name, "%gx%g", w, h);
+            if (!g_only_size.empty() && g_only_size != size_name) continue;
+            if (g_only_dist_mm > 0 && g_only_dist_mm != dist) continue;
             std::uniform_real_distribution<double> U(-1, 1);
             std::vector<std::vector<double>> rot(methods.size()), pos(methods.size());
             std::vector<Transform> truths;
@@ -276,6 +286,7 @@ void Table3(bool quick) {
   ImageConditions cond;
   cond.noise_sigma = 4;
   for (const auto& src : Sources()) {
+    if (!g_only_source.empty() && g_only_source != src->name()) continue;
     std::printf("\n## Table 3 style, source %s: %d noisy renders (noise 4 grey levels) of one pose, 100x100 mm at "
                 "900 mm, tilt 20°\n", src->name(), reps);
     std::printf("std over the repeats of x, y, z (mm) and of the rotation about the rect x, y, z axes (deg);\n"
@@ -465,6 +476,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--no-accuracy")) accuracy = false;
     else if (!std::strcmp(argv[i], "--stereo-default") && i + 1 < argc) vgrasp::g_stereo_default = argv[++i];
     else if (!std::strcmp(argv[i], "--mono-default") && i + 1 < argc) vgrasp::g_mono_default = argv[++i];
+    else if (!std::strcmp(argv[i], "--source") && i + 1 < argc) vgrasp::g_only_source = argv[++i];
+    else if (!std::strcmp(argv[i], "--size") && i + 1 < argc) vgrasp::g_only_size = argv[++i];
+    else if (!std::strcmp(argv[i], "--dist") && i + 1 < argc) vgrasp::g_only_dist_mm = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--diag")) {
       vgrasp::Diag();
       return 0;
