@@ -1,16 +1,16 @@
-// vgrasp calibrate camera|stereo: chessboard corners (OpenCV) → camera_calibrator
+// vgrasp calibrate camera|stereo: chessboard corners (feature_detector `chessboard`) → camera_calibrator
 // (default ceres_ba) → a camera file or a rig file (docs/cli.md, "Cameras and rigs").
 #include <glob.h>
 
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
+#include "chessboard_corners.h"
+#include "image_mat.h"
 #include "subcommand.h"
 #include "vgrasp/calib/camera_calibrator.h"
 #include "vgrasp/camera/camera_io.h"
@@ -75,9 +75,9 @@ std::vector<std::string> ListImages(const std::string& spec, const std::string& 
   return files;
 }
 
-// Corners of one image, or false when the pattern is not found. Same detector
-// settings as OpenCV's stereo_calib sample (sub-pixel 11x11, 30 iterations, 0.01).
-bool DetectCorners(const std::string& file, const Pattern& pat, cv::Size* size, PatternView* view) {
+// Corners of one image, or false when the pattern is not found.
+bool DetectCorners(const FeatureDetector& detector, const std::string& file, const Pattern& pat, cv::Size* size,
+                   PatternView* view) {
   const cv::Mat gray = cv::imread(file, cv::IMREAD_GRAYSCALE);
   if (gray.empty()) throw Error(ExitCode::kBadInput, "cannot read image", {file});
   if (size->width == 0) *size = gray.size();
@@ -86,20 +86,15 @@ bool DetectCorners(const std::string& file, const Pattern& pat, cv::Size* size, 
                                          " but the first image is " + std::to_string(size->width) + "x" +
                                          std::to_string(size->height),
                 {file});
-  std::vector<cv::Point2f> corners;
-  if (!cv::findChessboardCorners(gray, cv::Size(pat.cols, pat.rows), corners,
-                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
-    return false;
-  cv::cornerSubPix(gray, corners, cv::Size(11, 11), cv::Size(-1, -1),
-                   cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01));
+  const Features found = detector.Detect(ImageFromMat(gray), nullptr);
+  if (found.grid.corners.empty()) return false;
   view->source = file;
   view->object_points.clear();
   view->image_points.clear();
   for (int r = 0; r < pat.rows; ++r)
     for (int c = 0; c < pat.cols; ++c) {
-      const cv::Point2f& q = corners[r * pat.cols + c];
       view->object_points.emplace_back(c * pat.square_mm, r * pat.square_mm, 0.0);
-      view->image_points.emplace_back(q.x, q.y);
+      view->image_points.push_back(found.grid.corners[r * pat.cols + c]);
     }
   return true;
 }
@@ -116,6 +111,8 @@ int RunCalibrate(const CalibOptions& o, const Context& ctx, bool stereo) {
   if (!Registry::Default().Find(kind::kCameraModel, o.model))
     throw Error(ExitCode::kUsage, "--model: unknown camera model '" + o.model + "' (see `vgrasp plugins --kind camera_model`)");
 
+  // Same detector settings as OpenCV's stereo_calib sample (sub-pixel 11x11, 30 iterations, 0.01).
+  const auto detector = CreateChessboardDetector({pat.cols, pat.rows, 11, 30, 0.01, "as_found"});
   const std::vector<std::string> left = ListImages(o.images, "--images");
   std::vector<std::string> right;
   if (stereo) {
@@ -132,8 +129,8 @@ int RunCalibrate(const CalibOptions& o, const Context& ctx, bool stereo) {
   std::vector<size_t> used;  // image index of each view
   for (size_t i = 0; i < left.size(); ++i) {
     PatternView vl, vr;
-    const bool fl = DetectCorners(left[i], pat, &size, &vl);
-    const bool fr = stereo ? DetectCorners(right[i], pat, &size, &vr) : true;
+    const bool fl = DetectCorners(*detector, left[i], pat, &size, &vl);
+    const bool fr = stereo ? DetectCorners(*detector, right[i], pat, &size, &vr) : true;
     progress.Step(std::filesystem::path(left[i]).filename().string() + (fl && fr ? "" : " (pattern not found)"));
     Value iv = Value::Map();
     iv.Set("left", left[i]);

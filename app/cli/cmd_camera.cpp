@@ -1,13 +1,15 @@
 // vgrasp camera project|unproject|undistort: the camera models of a rig file
-// from the command line (docs/cli.md, "Cameras and rigs").
+// from the command line (docs/cli.md, "Cameras and rigs"); `camera convert` is
+// cmd_camera_convert.cpp.
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
+#include "image_mat.h"
+#include "rig_arg.h"
 #include "subcommand.h"
 #include "vgrasp/camera/camera_io.h"
 #include "vgrasp/camera/rig_file.h"
@@ -22,16 +24,7 @@ struct CameraOptions {
   std::string rig = kDefaultRig;
   std::string camera = "left";
   std::string points, pixels, image, out;
-  std::string to, format = "vgrasp";
-  bool rational = false;
 };
-
-// A file in any supported format (vgrasp, Kalibr, OpenCV stereo), or the name
-// of an embedded rig.
-StereoRig LoadRig(const std::string& spec) {
-  if (std::ifstream(spec).good()) return ImportStereoRig(spec);
-  return LoadStereoRig(spec);
-}
 
 // "a,b[,c];a,b[,c];..." → vectors of `dim` numbers. Errors name the bad item.
 std::vector<Eigen::VectorXd> ParseTuples(const std::string& text, int dim, const std::string& option) {
@@ -64,15 +57,9 @@ std::vector<Eigen::VectorXd> ParseTuples(const std::string& text, int dim, const
   return out;
 }
 
-std::string Fmt(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", x);
-  return buf;
-}
-
 int RunProject(const CameraOptions& o, const Context& ctx) {
   LoadPlugins(ctx);
-  const StereoRig rig = LoadRig(o.rig);
+  const StereoRig rig = LoadRigArg(o.rig);
   const CameraModel& cam = rig.camera(o.camera);
   Value pixels = Value::List();
   Value in_image = Value::List();
@@ -100,7 +87,7 @@ int RunProject(const CameraOptions& o, const Context& ctx) {
         std::cout << "behind the camera\n";
         continue;
       }
-      std::cout << Fmt(pixels[i][0].AsDouble()) << " " << Fmt(pixels[i][1].AsDouble())
+      std::cout << ShortNumber(pixels[i][0].AsDouble()) << " " << ShortNumber(pixels[i][1].AsDouble())
                 << (in_image[i].AsBool() ? "" : "  (outside the image)") << "\n";
     }
   }
@@ -109,7 +96,7 @@ int RunProject(const CameraOptions& o, const Context& ctx) {
 
 int RunUnproject(const CameraOptions& o, const Context& ctx) {
   LoadPlugins(ctx);
-  const StereoRig rig = LoadRig(o.rig);
+  const StereoRig rig = LoadRigArg(o.rig);
   const CameraModel& cam = rig.camera(o.camera);
   Value rays = Value::List();
   for (const auto& px : ParseTuples(o.pixels, 2, "--pixels"))
@@ -123,14 +110,14 @@ int RunUnproject(const CameraOptions& o, const Context& ctx) {
     PrintJson(out);
   } else {
     for (const auto& r : rays.items())
-      std::cout << Fmt(r[0].AsDouble()) << " " << Fmt(r[1].AsDouble()) << " 1\n";
+      std::cout << ShortNumber(r[0].AsDouble()) << " " << ShortNumber(r[1].AsDouble()) << " 1\n";
   }
   return 0;
 }
 
 int RunUndistort(const CameraOptions& o, const Context& ctx) {
   LoadPlugins(ctx);
-  const StereoRig rig = LoadRig(o.rig);
+  const StereoRig rig = LoadRigArg(o.rig);
   const CameraModel& cam = rig.camera(o.camera);
   const cv::Mat in = cv::imread(o.image, cv::IMREAD_UNCHANGED);
   if (in.empty()) throw Error(ExitCode::kBadInput, "cannot read image", {o.image});
@@ -144,9 +131,7 @@ int RunUndistort(const CameraOptions& o, const Context& ctx) {
                 {o.image});
   if (!ctx.force && std::ifstream(o.out).good())
     throw Error(ExitCode::kOutputExists, "output exists (use --force to overwrite)", {o.out});
-  Image img(in.cols, in.rows, in.channels());
-  for (int r = 0; r < in.rows; ++r) std::memcpy(img.row(r), in.ptr(r), img.stride());
-  const Image und = CachedUndistorter(cam).Apply(img);
+  const Image und = CachedUndistorter(cam).Apply(ImageFromMat(in));
   const cv::Mat out(und.height, und.width, CV_8UC(und.channels), const_cast<uint8_t*>(und.data()));
   if (!cv::imwrite(o.out, out)) throw Error(ExitCode::kBadInput, "cannot write image", {o.out});
   if (ctx.json) {
@@ -160,57 +145,6 @@ int RunUndistort(const CameraOptions& o, const Context& ctx) {
     PrintJson(v);
   } else {
     std::cout << "wrote " << o.out << " (undistorted; pinhole K of the " << o.camera << " camera)\n";
-  }
-  return 0;
-}
-
-int RunConvert(const CameraOptions& o, const Context& ctx) {
-  LoadPlugins(ctx);
-  const CameraFileFormat format = ParseCameraFileFormat(o.format);
-  if (format == CameraFileFormat::kAuto || format == CameraFileFormat::kRos)
-    throw Error(ExitCode::kUsage, "--format: choose vgrasp, opencv or kalibr for a stereo rig (ROS holds one camera)");
-  StereoRig rig = LoadRig(o.rig);
-  Value report = Value::Map();
-  report.Set("rig", rig.source());
-  Value cams = Value::Map();
-  std::unique_ptr<CameraModel> out[2];
-  for (int i = 0; i < 2; ++i) {
-    const CameraModel& cam = i ? rig.right() : rig.left();
-    Value c = Value::Map();
-    c.Set("from", cam.model_name());
-    if (o.to.empty() || o.to == cam.model_name()) {
-      out[i] = cam.Clone();
-      c.Set("to", cam.model_name());
-      c.Set("max_px", 0.0);
-      c.Set("rms_px", 0.0);
-    } else {
-      CameraFitOptions fo;
-      fo.rational = o.rational;
-      fo.fix_k3 = format == CameraFileFormat::kKalibr;  // radtan: k1 k2 p1 p2 only
-      CameraFit fit = FitCameraModel(cam, o.to, fo);
-      if (!fit.ok) throw Error(ExitCode::kDegenerate, std::string(i ? "right" : "left") + " camera: " + fit.message);
-      out[i] = std::move(fit.model);
-      c.Set("to", o.to);
-      c.Set("max_px", fit.max_px);
-      c.Set("rms_px", fit.rms_px);
-    }
-    cams.Set(i ? "right" : "left", c);
-  }
-  const StereoRig converted(std::move(out[0]), std::move(out[1]), rig.T_right_left());
-  SaveTextFile(o.out, ExportStereoRig(converted, format), ctx.force);
-  report.Set("cameras", cams);
-  report.Set("format", o.format);
-  report.Set("out", o.out);
-  if (ctx.json) {
-    PrintJson(report);
-  } else {
-    for (const char* side : {"left", "right"}) {
-      const Value& c = cams.At(side);
-      std::cout << side << ": " << c.At("from").AsString() << " -> " << c.At("to").AsString()
-                << ", max disagreement " << Fmt(c.At("max_px").AsDouble()) << " px, rms "
-                << Fmt(c.At("rms_px").AsDouble()) << " px over the image\n";
-    }
-    std::cout << "wrote " << o.out << " (" << o.format << ")\n";
   }
   return 0;
 }
@@ -246,23 +180,8 @@ Action SetupUndistort(CLI::App& app, Context& ctx) {
   return [o, &ctx] { return RunUndistort(*o, ctx); };
 }
 
-Action SetupConvert(CLI::App& app, Context& ctx) {
-  auto o = std::make_shared<CameraOptions>();
-  app.add_option("--rig", o->rig, "Rig file (vgrasp, Kalibr camchain, OpenCV stereo) or embedded name")
-      ->capture_default_str();
-  app.add_option("--to", o->to, "Camera model to fit to each camera (radial2, opencv, pinhole); default: keep");
-  app.add_option("--format", o->format, "Output format: vgrasp, opencv, kalibr")->capture_default_str();
-  app.add_flag("--rational", o->rational, "opencv target: also fit k4 k5 k6");
-  app.add_option("--out", o->out, "Output file")->required();
-  AddJsonFlag(app, ctx);
-  AddForceFlag(app, ctx);
-  return [o, &ctx] { return RunConvert(*o, ctx); };
-}
-
 }  // namespace
 
-VGRASP_SUBCOMMAND("camera convert", "Convert a rig between lens models and file formats (reports pixel disagreement)",
-                  SetupConvert);
 VGRASP_SUBCOMMAND("camera project", "Camera-frame points (mm) -> real pixels", SetupProject);
 VGRASP_SUBCOMMAND("camera unproject", "Real pixels -> normalised rays (x/z, y/z, 1)", SetupUnproject);
 VGRASP_SUBCOMMAND("camera undistort", "Remove lens distortion from an image", SetupUndistort);

@@ -22,9 +22,9 @@ struct ConvertOptions {
 
 int RunConvert(const ConvertOptions& opts, const Context& ctx) {
   const HeadEyeFormat format = ParseHeadEyeFormat(opts.format);
-  HeadEyeDataset ds = (format == HeadEyeFormat::kAuto || format == HeadEyeFormat::kVisp) && IsVispImageFolder(opts.input)
-                          ? LoadVispImageFolder(opts.input)
-                          : LoadHeadEyeDataset(opts.input, format);
+  const bool images = (format == HeadEyeFormat::kAuto || format == HeadEyeFormat::kVisp) && IsVispImageFolder(opts.input);
+  if (images) LoadPlugins(ctx);  // the chessboard detector
+  HeadEyeDataset ds = images ? LoadVispImageFolder(opts.input) : LoadHeadEyeDataset(opts.input, format);
   if (!opts.setup.empty()) ds.setup = ParseHeadEyeSetup(opts.setup);
   SaveHeadEyeDataset(opts.out, ds, ctx.force);
   if (ctx.json) {

@@ -1,17 +1,18 @@
 // vgrasp simulate render --scenario FILE --camera NAME --out PNG [--seed N] [--force] [--json]
-// Renders one camera of the simulator (robot_backend `sim`) at the scenario's
-// initial state and writes it as a PNG.
+// Renders one camera of the scenario's backend (robot_backend `sim` unless the
+// scenario names another, with its backend.params) at the scenario's initial
+// state and writes it as a PNG.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "sim_cameras.h"
 #include "subcommand.h"
 #include "vgrasp/io/resources.h"
 #include "vgrasp/io/yaml.h"
-#include "vgrasp/plugin/registry.h"
-#include "vgrasp/robot/robot_backend.h"
+#include "vgrasp/robot/scenario_backend.h"
 
 namespace vgrasp::cli {
 namespace {
@@ -31,19 +32,10 @@ int RunSimulateRender(const SimulateRenderOptions& opts, const Context& ctx) {
     throw Error(ExitCode::kOutputExists, "refusing to overwrite '" + opts.out + "' (use --force)",
                 {.file = opts.out});
   LoadPlugins(ctx);
-  Value scenario = LoadDocument(opts.scenario, "scenarios");
-  // Render only the requested camera.
-  Value sim = scenario.Find("sim") ? scenario.At("sim") : Value::Map();
-  Value cams = Value::List();
-  cams.Append(Value(opts.camera));
-  sim.Set("cameras", cams);
-  scenario.Set("sim", sim);
-  Value params = Value::Map();
-  params.Set("scenario", scenario);
-  const std::string backend_name =
-      scenario.Find("backend") && scenario.At("backend").Find("name") ? scenario.At("backend").At("name").AsString()
-                                                                       : std::string("sim");
-  auto backend = Registry::Default().Create<RobotBackend>(backend_name, params);
+  const Value scenario = WithSimCameras(LoadDocument(opts.scenario, "scenarios"), {opts.camera});
+  // The scenario's backend with its backend.params (the simulator when it names none).
+  const std::string backend_name = ScenarioBackendName(scenario, "sim");
+  auto backend = CreateScenarioBackend(scenario, "sim");
   if (opts.seed >= 0) backend->Reset(static_cast<uint64_t>(opts.seed));
   const Observation obs = backend->Observe();
   auto it = obs.cameras.find(opts.camera);

@@ -2,18 +2,19 @@
 // of the task. Each trial perturbs a copy of the scenario: valve pose, robot start
 // pose, image noise, and (optionally) injected head-eye and kinematic calibration
 // errors in the BELIEVED model; the truth stays the scenario's. Prints a progress
-// bar, the success rate, failures by stage and the error distribution.
+// bar, the success rate, failures by stage and the error distribution. The
+// perturbation itself: trial_perturbation.h.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
-#include <random>
 #include <thread>
 
 #include "run_task.h"
 #include "subcommand.h"
+#include "trial_perturbation.h"
 #include "vgrasp/math/statistics.h"
 #include "vgrasp/io/yaml.h"
 #include "vgrasp/math/rotation.h"
@@ -26,116 +27,9 @@ struct TrialsOptions {
   int n = 20;
   uint64_t seed = 1;
   int jobs = 1;
-  double valve_xy_mm = 300, valve_yaw_deg = 10;
-  double start_xy_mm = 300, start_yaw_deg = 20;
-  double noise_min = 0.5, noise_max = 3.0;
-  double head_eye_error_deg = 0, head_eye_error_mm = 0;
-  double joint_offset_error_deg = 0;
+  TrialPerturbation perturbation;
 };
 
-void SetPath(Value& node, const std::vector<std::string>& path, size_t i, const Value& v) {
-  if (i + 1 == path.size()) {
-    node.Set(path[i], v);
-    return;
-  }
-  Value child = node.Has(path[i]) && node.At(path[i]).IsMap() ? node.At(path[i]) : Value::Map();
-  SetPath(child, path, i + 1, v);
-  node.Set(path[i], child);
-}
-
-const Value* GetPath(const Value& node, const std::vector<std::string>& path) {
-  const Value* v = &node;
-  for (const auto& k : path) {
-    if (!v->IsMap() || !(v = v->Find(k))) return nullptr;
-  }
-  return v;
-}
-
-Value Numbers(const std::vector<double>& v) {
-  Value l = Value::List();
-  for (double x : v) l.Append(Value(x));
-  return l;
-}
-
-// A random unit vector.
-Eigen::Vector3d RandomAxis(std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0, 1);
-  Eigen::Vector3d a(n(rng), n(rng), n(rng));
-  return a.norm() > 1e-9 ? Eigen::Vector3d(a.normalized()) : Eigen::Vector3d::UnitX();
-}
-
-Value Perturb(const Value& base, const TrialsOptions& o, uint64_t trial_seed, Value* what) {
-  std::mt19937_64 rng(trial_seed * 7919 + 17);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Value s = base;
-  *what = Value::Map();
-  // Valve pose.
-  if (const Value* pose = GetPath(s, {"world", "valve", "pose"}); pose && pose->IsMap() && pose->Has("xyz")) {
-    std::vector<double> xyz = pose->At("xyz").AsDoubleList();
-    std::vector<double> rpy = pose->Has("rpy_deg") ? pose->At("rpy_deg").AsDoubleList() : std::vector<double>{0, 0, 0};
-    xyz[0] += o.valve_xy_mm * u(rng);
-    xyz[1] += o.valve_xy_mm * u(rng);
-    rpy[2] += o.valve_yaw_deg * u(rng);
-    Value p = *pose;
-    p.Set("xyz", Numbers(xyz));
-    p.Set("rpy_deg", Numbers(rpy));
-    SetPath(s, {"world", "valve", "pose"}, 0, p);
-    what->Set("valve_xyz", Numbers(xyz));
-    what->Set("valve_rpy_deg", Numbers(rpy));
-  }
-  // Robot start pose.
-  {
-    Value ip = Value::Map();
-    if (const Value* p = GetPath(s, {"robot", "base", "initial_pose"})) ip = *p;
-    const double x = ip.GetDouble("x", 0) + o.start_xy_mm * u(rng);
-    const double y = ip.GetDouble("y", 0) + o.start_xy_mm * u(rng);
-    const double yaw = ip.GetDouble("yaw_deg", 0) + o.start_yaw_deg * u(rng);
-    Value np = Value::Map();
-    np.Set("x", x);
-    np.Set("y", y);
-    np.Set("yaw_deg", yaw);
-    SetPath(s, {"robot", "base", "initial_pose"}, 0, np);
-    what->Set("start", Numbers({x, y, yaw}));
-  }
-  // Image noise.
-  const double sigma = o.noise_min + (o.noise_max - o.noise_min) * 0.5 * (u(rng) + 1);
-  SetPath(s, {"sim", "render", "noise_sigma"}, 0, Value(sigma));
-  what->Set("noise_sigma", sigma);
-  // Head-eye error: the believed T_head_cam is the scenario's believed one moved
-  // by a fixed magnitude in a random direction.
-  if (o.head_eye_error_deg > 0 || o.head_eye_error_mm > 0) {
-    const Value* he = GetPath(s, {"believed", "T_head_cam"});
-    if (!he) he = GetPath(s, {"robot", "T_head_cam"});
-    if (he) {
-      const Transform T = ReadTransform(*he);
-      const Transform D = MakeTransform(RotationFromAxisAngle(RadFromDeg(o.head_eye_error_deg) * RandomAxis(rng)),
-                                        o.head_eye_error_mm * RandomAxis(rng));
-      SetPath(s, {"believed", "T_head_cam"}, 0, TransformToValue(T * D));
-    }
-  }
-  // Kinematic calibration error: believed joint offsets ~ N(0, σ).
-  if (o.joint_offset_error_deg > 0) {
-    std::normal_distribution<double> n(0, o.joint_offset_error_deg);
-    for (const char* arm : {"left", "right"}) {
-      const Value* chain = GetPath(s, {"believed", "arms", arm});
-      if (!chain) chain = GetPath(s, {"robot", "arms", arm});
-      if (!chain) continue;
-      Value c = *chain;
-      Value links = Value::List();
-      for (const auto& l : chain->At("links").items()) {
-        Value m = l;
-        const bool deg = !m.Has("offset");
-        const double off = deg ? m.GetDouble("offset_deg", 0) : m.At("offset").AsDouble();
-        if (deg) m.Set("offset_deg", off + n(rng));
-        else m.Set("offset", off + RadFromDeg(n(rng)));
-        links.Append(m);
-      }
-      c.Set("links", links);
-      SetPath(s, {"believed", "arms", arm}, 0, c);
-    }
-  }
-  return s;
-}
 
 Value Distribution(const std::vector<double>& v) {
   Value d = Value::Map();
@@ -162,7 +56,7 @@ int RunTrials(const TrialsOptions& opts, const Context& ctx) {
       Value what;
       Value r;
       try {
-        const Value s = Perturb(scenario, opts, seed, &what);
+        const Value s = PerturbScenario(scenario, opts.perturbation, seed, &what);
         TaskRunOptions o;
         o.seed = seed;
         r = RunTask(s, o).json;
@@ -196,8 +90,8 @@ int RunTrials(const TrialsOptions& opts, const Context& ctx) {
       by_stage.Set(st, by_stage.GetInt(st, 0) + 1);
     }
     for (const char* arm : {"left", "right"}) {
-      const Value* a = GetPath(r, {"alignment_error_mm", arm});
-      const Value* b = GetPath(r, {"alignment_error_deg", arm});
+      const Value* a = FindPath(r, {"alignment_error_mm", arm});
+      const Value* b = FindPath(r, {"alignment_error_deg", arm});
       if (a && a->IsNumber()) mm.push_back(a->AsDouble());
       if (b && b->IsNumber()) deg.push_back(b->AsDouble());
     }
@@ -214,9 +108,9 @@ int RunTrials(const TrialsOptions& opts, const Context& ctx) {
   out.Set("wall_s", Distribution(wall));
   out.Set("realtime_factor", Distribution(rtf));
   Value inj = Value::Map();
-  inj.Set("head_eye_error_deg", opts.head_eye_error_deg);
-  inj.Set("head_eye_error_mm", opts.head_eye_error_mm);
-  inj.Set("joint_offset_error_deg", opts.joint_offset_error_deg);
+  inj.Set("head_eye_error_deg", opts.perturbation.head_eye_error_deg);
+  inj.Set("head_eye_error_mm", opts.perturbation.head_eye_error_mm);
+  inj.Set("joint_offset_error_deg", opts.perturbation.joint_offset_error_deg);
   out.Set("injected", inj);
   if (ctx.json) {
     Value trials = Value::List();
@@ -259,15 +153,15 @@ Action SetupTrials(CLI::App& app, Context& ctx) {
   app.add_option("--n", o->n, "Number of trials")->check(CLI::PositiveNumber);
   app.add_option("--seed", o->seed, "First seed (trial i uses seed + i)");
   app.add_option("--jobs", o->jobs, "Trials run in parallel")->check(CLI::PositiveNumber);
-  app.add_option("--valve-xy-mm", o->valve_xy_mm, "Valve position randomisation, ± mm in x and y");
-  app.add_option("--valve-yaw-deg", o->valve_yaw_deg, "Valve heading randomisation, ± deg");
-  app.add_option("--start-xy-mm", o->start_xy_mm, "Robot start position randomisation, ± mm");
-  app.add_option("--start-yaw-deg", o->start_yaw_deg, "Robot start heading randomisation, ± deg");
-  app.add_option("--noise-min", o->noise_min, "Smallest image noise sigma (8-bit levels)");
-  app.add_option("--noise-max", o->noise_max, "Largest image noise sigma");
-  app.add_option("--head-eye-error-deg", o->head_eye_error_deg, "Injected head-eye rotation error (deg, random axis)");
-  app.add_option("--head-eye-error-mm", o->head_eye_error_mm, "Injected head-eye translation error (mm, random direction)");
-  app.add_option("--joint-offset-error-deg", o->joint_offset_error_deg,
+  app.add_option("--valve-xy-mm", o->perturbation.valve_xy_mm, "Valve position randomisation, ± mm in x and y");
+  app.add_option("--valve-yaw-deg", o->perturbation.valve_yaw_deg, "Valve heading randomisation, ± deg");
+  app.add_option("--start-xy-mm", o->perturbation.start_xy_mm, "Robot start position randomisation, ± mm");
+  app.add_option("--start-yaw-deg", o->perturbation.start_yaw_deg, "Robot start heading randomisation, ± deg");
+  app.add_option("--noise-min", o->perturbation.noise_min, "Smallest image noise sigma (8-bit levels)");
+  app.add_option("--noise-max", o->perturbation.noise_max, "Largest image noise sigma");
+  app.add_option("--head-eye-error-deg", o->perturbation.head_eye_error_deg, "Injected head-eye rotation error (deg, random axis)");
+  app.add_option("--head-eye-error-mm", o->perturbation.head_eye_error_mm, "Injected head-eye translation error (mm, random direction)");
+  app.add_option("--joint-offset-error-deg", o->perturbation.joint_offset_error_deg,
                  "Injected arm joint-offset error, sigma per joint (deg)");
   AddJsonFlag(app, ctx);
   return [o, &ctx] { return RunTrials(*o, ctx); };

@@ -9,8 +9,9 @@
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
+#include "chessboard_corners.h"
+#include "image_mat.h"
 #include "vgrasp/error.h"
 #include "vgrasp/math/rotation.h"
 
@@ -83,6 +84,7 @@ HeadEyeDataset LoadVispImageFolder(const std::string& dir) {
     for (int c = 0; c < width; ++c) object.emplace_back(c * square_mm, r * square_mm, 0.0);
   const cv::Matx33d K(px, 0, u0, 0, py, v0, 0, 0, 1);
 
+  const auto detector = CreateChessboardDetector({width, height, 5, 50, 1e-3, "as_found"});
   HeadEyeDataset ds;
   ds.source = dir;
   ds.format = "visp-images";
@@ -94,14 +96,12 @@ HeadEyeDataset LoadVispImageFolder(const std::string& dir) {
     if (it == robot.end()) continue;
     const cv::Mat image = cv::imread(image_file, cv::IMREAD_GRAYSCALE);
     if (image.empty()) throw Error(ExitCode::kBadInput, "cannot read image", {image_file});
-    std::vector<cv::Point2f> corners;
-    if (!cv::findChessboardCorners(image, cv::Size(width, height), corners,
-                                   cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+    const Features found = detector->Detect(ImageFromMat(image), nullptr);
+    if (found.grid.corners.empty())
       throw Error(ExitCode::kNotFound, "chessboard " + std::to_string(width) + "x" + std::to_string(height) +
                                            " not found", {image_file});
-    cv::cornerSubPix(image, corners, cv::Size(5, 5), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3));
-    std::vector<cv::Point2d> pts(corners.begin(), corners.end());
+    std::vector<cv::Point2d> pts;
+    for (const Eigen::Vector2d& p : found.grid.corners) pts.emplace_back(p.x(), p.y());
     cv::Vec3d rvec, tvec;
     cv::solvePnP(object, pts, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
     HeadEyeSample s;

@@ -38,6 +38,12 @@ void PrintJson(const Value& v) {
   std::cout << ToJson(v) << std::endl;
 }
 
+std::string FixedText(double x, int precision) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", precision, x);
+  return buf;
+}
+
 Progress::Progress(std::string label, int total)
     : label_(std::move(label)), total_(total), tty_(isatty(STDERR_FILENO)) {}
 

@@ -53,6 +53,9 @@ void LoadPlugins(const Context& ctx);
 // Writes one JSON object as a single line on stdout.
 void PrintJson(const Value& v);
 
+// `x` in fixed-point notation with `precision` decimals ("%.*f").
+std::string FixedText(double x, int precision);
+
 // Progress on stderr ("[ 3/14] calibrating ..."); silent when stderr is not a
 // terminal unless `always` — scripts still see the final line.
 class Progress {

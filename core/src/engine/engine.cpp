@@ -6,6 +6,7 @@
 
 #include "vgrasp/io/yaml.h"
 #include "vgrasp/plugin/registry.h"
+#include "vgrasp/robot/scenario_backend.h"
 
 namespace vgrasp {
 
@@ -105,14 +106,7 @@ Engine::Setup Engine::Setup::FromScenario(const Value& scenario, uint64_t seed) 
                 "`vgrasp simulate head-eye`); remove it to run a task",
                 where);
   }
-  const Value& backend = scenario.At("backend");
-  const std::string name = backend.At("name").AsString();
-  // The backend gets the whole scenario (a simulator reads its TRUE sections;
-  // nothing comes back to the pipeline but observations) plus backend.params.
-  Value params = Value::Map();
-  if (const Value* p = backend.Find("params")) params = *p;
-  if (!params.Has("scenario")) params.Set("scenario", scenario);
-  s.backend = Registry::Default().Create<RobotBackend>(name, params);
+  s.backend = CreateScenarioBackend(scenario);
   return s;
 }
 

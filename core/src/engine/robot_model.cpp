@@ -3,6 +3,7 @@
 #include "vgrasp/camera/rig_file.h"
 #include "vgrasp/io/resources.h"
 #include "vgrasp/io/yaml.h"
+#include "vgrasp/math/rotation.h"
 
 namespace vgrasp {
 namespace {
@@ -101,6 +102,25 @@ Transform RobotModel::T_base_head(const Eigen::Vector2d& neck_q, const Eigen::Ve
     throw Error(ExitCode::kInternal, "head carrier: " + std::to_string(carrier_q.size()) + " joint angles for " +
                                          std::to_string(head_carrier.dof()) + " joints");
   return head_carrier.Forward(carrier_q) * neck.Forward(neck_q);
+}
+
+Matrix6d RobotModel::HeadPoseCovariance(const Eigen::Vector2d& neck_q, const Eigen::VectorXd& carrier_q,
+                                        double sigma_q_rad) const {
+  const Transform T0 = T_base_head(neck_q, carrier_q);
+  Matrix6d C = Matrix6d::Zero();
+  const int joints = 2 + static_cast<int>(carrier_q.size());
+  const double h = 1e-6;  // rad
+  for (int j = 0; j < joints; ++j) {
+    Eigen::Vector2d qn = neck_q;
+    Eigen::VectorXd qc = carrier_q;
+    if (j < 2) qn[j] += h;
+    else qc[j - 2] += h;
+    const Transform T = T_base_head(qn, qc);
+    Twist g;
+    g << AxisAngleFromRotation(T0.rotation().transpose() * T.rotation()) / h, (T.translation() - T0.translation()) / h;
+    C += sigma_q_rad * sigma_q_rad * g * g.transpose();
+  }
+  return C;
 }
 
 }  // namespace vgrasp

@@ -43,6 +43,12 @@ class RobotModel {
   // T_base_head = head_carrier.Forward(carrier_q) · neck.Forward(neck_q)
   // (the carrier factor only when there is one).
   Transform T_base_head(const Eigen::Vector2d& neck_q, const Eigen::VectorXd& carrier_q = {}) const;
+  // Covariance of T_base_head from independent joint-angle noise σ_q (rad) on
+  // every neck and carrier joint, in HeadEyeSample's coordinates [δθ (head
+  // axes); δt (base axes)]: Σ_j σ_q² g_j g_jᵀ with g_j the pose's derivative
+  // with respect to joint j (numerical). Rank ≤ the number of joints.
+  Matrix6d HeadPoseCovariance(const Eigen::Vector2d& neck_q, const Eigen::VectorXd& carrier_q,
+                              double sigma_q_rad) const;
 };
 
 }  // namespace vgrasp

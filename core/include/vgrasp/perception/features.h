@@ -41,10 +41,18 @@ struct Quad {
   std::array<std::vector<Eigen::Vector2d>, 4> side_points;
 };
 
+// A calibration target's inner corners (real pixels) in the target's own
+// row-major order: corner (r, c) of a rows × cols grid at index r * cols + c.
+struct CornerGrid {
+  int rows = 0, cols = 0;
+  std::vector<Eigen::Vector2d> corners;  // empty: the target was not found
+};
+
 struct Features {
   std::vector<Blob> blobs;   // largest first
   std::vector<Quad> quads;   // best first
   std::string message;       // why nothing was found, when nothing was
+  CornerGrid grid;           // calibration-target detectors (chessboard)
 };
 
 }  // namespace vgrasp
