@@ -1,5 +1,7 @@
 #include "run_task.h"
 
+#include "vgrasp/clock.h"
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -35,26 +37,6 @@ class ProgressPrinter : public EventSubscriber {
  private:
   std::ostream& out_;
   int n_;
-};
-
-// --realtime: hold each cycle until wall time catches up with simulated time.
-class RealtimePacer : public EventSubscriber {
- public:
-  void OnEvent(const Event& e) override {
-    if (e.type != EventType::kTelemetry) return;
-    if (!started_) {
-      start_wall_ = std::chrono::steady_clock::now();
-      start_sim_ = e.time_s;
-      started_ = true;
-    }
-    std::this_thread::sleep_until(start_wall_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                    std::chrono::duration<double>(e.time_s - start_sim_)));
-  }
-
- private:
-  bool started_ = false;
-  std::chrono::steady_clock::time_point start_wall_;
-  double start_sim_ = 0;
 };
 
 // Ctrl-C: the handler only sets a flag; a subscriber turns it into Engine::Abort
@@ -105,7 +87,10 @@ TaskRunResult RunTask(const Value& scenario, const TaskRunOptions& options) {
   }();
   (void)single_threaded_opencv;
   const auto wall0 = std::chrono::steady_clock::now();
-  Engine engine(Engine::Setup::FromScenario(scenario, options.seed));
+  Engine::Setup setup = Engine::Setup::FromScenario(scenario, options.seed);
+  // --realtime: the engine's own pacing clock (the console's), one period a cycle.
+  if (options.realtime) setup.pacing = std::make_shared<PacedClock>(std::make_unique<SimulatedClock>(), 1.0);
+  Engine engine(std::move(setup));
   auto scorer = std::make_shared<TaskScorer>(&engine.backend(), engine.scheduler().stages());
   engine.bus().Subscribe(scorer);
   if (options.progress)
@@ -122,7 +107,6 @@ TaskRunResult RunTask(const Value& scenario, const TaskRunOptions& options) {
     recorder = std::make_shared<Recorder>(options.record_dir, RecorderOptions{}, options.force, header);
     engine.bus().Subscribe(recorder);
   }
-  if (options.realtime) engine.bus().Subscribe(std::make_shared<RealtimePacer>());
   if (options.abort_on_interrupt) {
     std::signal(SIGINT, OnInterrupt);
     engine.bus().Subscribe(std::make_shared<InterruptAbort>(&engine));
