@@ -14,12 +14,12 @@ namespace {
 
 class ColorMarks : public FeatureDetector {
  public:
-  explicit ColorMarks(const Value& p)
-      : color_(ColorSpec::From(p)),
-        min_area_px_(p.GetDouble("min_area_px", 30)),
-        morph_px_(static_cast<int>(p.GetInt("morph_px", 1))),
-        step_(static_cast<int>(p.GetInt("coarse_step", 4))),
-        max_blobs_(static_cast<int>(p.GetInt("max_blobs", 8))) {
+  explicit ColorMarks(const ColorMarksOptions& o)
+      : color_(ColorSpec::From(o.color)),
+        min_area_px_(o.min_area_px),
+        morph_px_(o.morph_px),
+        step_(o.coarse_step),
+        max_blobs_(o.max_blobs) {
     PrepareColor(color_);  // the colour table, built once per process (not on the first frame)
   }
 
@@ -59,18 +59,10 @@ class ColorMarks : public FeatureDetector {
 
 }  // namespace
 
-ParamSchema ColorMarksSchema() {
-  ParamSchema s;
-  ColorSpec::AddParams(s, "green");
-  s.Number("min_area_px", 30, "smallest blob reported (px)")
-      .Integer("morph_px", 1, "opening radius (px) removing speckle; 0 = none")
-      .Integer("coarse_step", 4, "subsampling of the first, candidate-finding pass (1 = full resolution)")
-      .Integer("max_blobs", 8, "report at most this many blobs, largest first");
-  return s;
-}
+ParamSchema ColorMarksSchema() { return SchemaFor<ColorMarksOptions>(); }
 
 std::unique_ptr<FeatureDetector> MakeColorMarks(const Value& params) {
-  return std::make_unique<ColorMarks>(params);
+  return std::make_unique<ColorMarks>(OptionsFromValue<ColorMarksOptions>(params, "feature_detector/color_marks"));
 }
 
 }  // namespace vgrasp::perception

@@ -82,36 +82,18 @@ double ColorSpec::HueCentreDeg() const {
   return std::fmod(c, 360.0);
 }
 
-void ColorSpec::AddParams(ParamSchema& s, const std::string& default_color) {
-  s.String("color", default_color,
-           "mark colour preset: red (hue 340-20°), green (80-160°), blue (190-250°), or custom "
-           "(then hue_deg is used)",
-           {"red", "green", "blue", "custom"})
-      .NumberList("hue_deg", {}, "hue range [lo, hi] in degrees 0-360 (wraps through 0 when lo > hi); "
-                                 "overrides the preset's range when given")
-      .Integer("sat_min", 90, "minimum HSV saturation (0-255)")
-      .Integer("val_min", 50, "minimum HSV value (0-255)");
-}
-
-ColorSpec ColorSpec::From(const Value& p) {
+ColorSpec ColorSpec::From(const ColorOptions& o) {
   ColorSpec c;
-  c.name = p.GetString("color", "red");
+  c.name = o.color;
   if (c.name == "red") c.hue_lo_deg = 340, c.hue_hi_deg = 20;
   if (c.name == "green") c.hue_lo_deg = 80, c.hue_hi_deg = 160;
   if (c.name == "blue") c.hue_lo_deg = 190, c.hue_hi_deg = 250;
-  if (const Value* h = p.Find("hue_deg"); h && h->size() > 0) {
-    const auto v = h->AsDoubleList();
-    if (v.size() != 2 || v[0] < 0 || v[0] > 360 || v[1] < 0 || v[1] > 360)
-      h->Fail("hue_deg must be [lo, hi] with both in 0-360");
-    c.hue_lo_deg = v[0];
-    c.hue_hi_deg = v[1];
-  } else if (c.name == "custom") {
-    p.Fail("color: custom needs hue_deg: [lo, hi]");
+  if (o.hue_deg.size() == 2) {  // (validated by ColorOptions::Check)
+    c.hue_lo_deg = o.hue_deg[0];
+    c.hue_hi_deg = o.hue_deg[1];
   }
-  c.sat_min = static_cast<int>(p.GetInt("sat_min", 90));
-  c.val_min = static_cast<int>(p.GetInt("val_min", 50));
-  if (c.sat_min < 0 || c.sat_min > 255) p.At("sat_min").Fail("sat_min must be 0-255");
-  if (c.val_min < 0 || c.val_min > 255) p.At("val_min").Fail("val_min must be 0-255");
+  c.sat_min = o.sat_min;
+  c.val_min = o.val_min;
   return c;
 }
 

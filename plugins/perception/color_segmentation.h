@@ -9,8 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "vgrasp/io/value.h"
-#include "vgrasp/plugin/param_schema.h"
+#include "perception_options.h"
 
 namespace vgrasp::perception {
 
@@ -21,8 +20,7 @@ struct ColorSpec {
   // RGB direction of the hue, for a smooth "how much of this colour" image.
   double HueCentreDeg() const;
 
-  static void AddParams(ParamSchema& s, const std::string& default_color);
-  static ColorSpec From(const Value& params);  // throws Error(kConfig) naming the key
+  static ColorSpec From(const ColorOptions& options);
 };
 
 // Membership of one BGR pixel: the defining HSV test (OpenCV's 8-bit S and V,

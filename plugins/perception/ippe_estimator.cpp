@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "components.h"
+#include "estimator_common.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/perception/rectangle_pose.h"
 
@@ -17,8 +18,7 @@ namespace {
 
 class Ippe : public PoseEstimator {
  public:
-  explicit Ippe(const Value& p)
-      : cp_(CommonEstimatorParams::From(p)), ambiguity_px_(p.GetDouble("ambiguity_px", 0.3)) {}
+  explicit Ippe(const IppeOptions& o) : cp_(o.common), ambiguity_px_(o.ambiguity_px) {}
 
   PoseEstimate Estimate(const RectangleObservation& obs) const override {
     PoseEstimate est;
@@ -94,19 +94,15 @@ class Ippe : public PoseEstimator {
   }
 
  private:
-  CommonEstimatorParams cp_;
+  CommonEstimatorOptions cp_;
   double ambiguity_px_;
 };
 
 }  // namespace
 
-ParamSchema IppeSchema() {
-  ParamSchema s;
-  CommonEstimatorParams::AddTo(s);
-  s.Number("ambiguity_px", 0.3,
-           "flag 'ambiguous' when the second planar solution reprojects within this many px of the first");
-  return s;
+ParamSchema IppeSchema() { return SchemaFor<IppeOptions>(); }
+std::unique_ptr<PoseEstimator> MakeIppe(const Value& p) {
+  return std::make_unique<Ippe>(OptionsFromValue<IppeOptions>(p, "pose_estimator/ippe"));
 }
-std::unique_ptr<PoseEstimator> MakeIppe(const Value& p) { return std::make_unique<Ippe>(p); }
 
 }  // namespace vgrasp::perception

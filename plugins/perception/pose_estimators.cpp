@@ -10,146 +10,18 @@
 #include <limits>
 
 #include "components.h"
+#include "estimator_common.h"
+#include "stereo_refine.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/perception/rectangle_pose.h"
 
 namespace vgrasp::perception {
 
-void CommonEstimatorParams::AddTo(ParamSchema& s) {
-  s.Number("pixel_sigma", 0.3, "corner noise σ (px) assumed for the covariance")
-      .Number("fronto_parallel_deg", 5,
-              "flag near_fronto_parallel when the mark's normal is within this angle of the line of sight")
-      .Number("symmetry_margin_deg", 10,
-              "flag symmetry_ambiguous when the runner-up symmetric equivalent is this close to the choice")
-      .Bool("sigma_from_residuals", false,
-            "scale the covariance by the a-posteriori corner noise (residual sum of squares over its "
-            "degrees of freedom) instead of the fixed pixel_sigma");
-}
-
-CommonEstimatorParams CommonEstimatorParams::From(const Value& p) {
-  CommonEstimatorParams c;
-  c.pixel_sigma = p.GetDouble("pixel_sigma", c.pixel_sigma);
-  c.fronto_parallel_deg = p.GetDouble("fronto_parallel_deg", c.fronto_parallel_deg);
-  c.symmetry_margin_deg = p.GetDouble("symmetry_margin_deg", c.symmetry_margin_deg);
-  c.sigma_from_residuals = p.GetBool("sigma_from_residuals", c.sigma_from_residuals);
-  if (!(c.pixel_sigma > 0)) p.At("pixel_sigma").Fail("pixel_sigma must be > 0");
-  return c;
-}
-
-namespace {
-
-std::array<Eigen::Vector2d, 4> PositiveOrder(const std::array<Eigen::Vector2d, 4>& c) {
-  std::array<Eigen::Vector2d, 4> q = c;
-  if (SignedArea(q) < 0) std::swap(q[1], q[3]);
-  return q;
-}
-
-std::array<Eigen::Vector2d, 4> Shift(const std::array<Eigen::Vector2d, 4>& c, int s) {
-  std::array<Eigen::Vector2d, 4> q;
-  for (int i = 0; i < 4; ++i) q[i] = c[(i + s) % 4];
-  return q;
-}
-
-void AddFlag(PoseEstimate* est, const std::string& f) {
-  for (const auto& x : est->flags)
-    if (x == f) return;
-  est->flags.push_back(f);
-}
-
-}  // namespace
-
-bool CheckObservation(const RectangleObservation& obs, bool stereo, PoseEstimate* est) {
-  if (!(obs.width_mm > 0) || !(obs.height_mm > 0)) {
-    est->message = "rectangle size must be positive";
-    return false;
-  }
-  if (!obs.left || !obs.left_quad) {
-    est->message = "no left camera or no left quadrilateral";
-    return false;
-  }
-  if (stereo && (!obs.right || !obs.right_quad)) {
-    est->message = "no right camera or no right quadrilateral";
-    return false;
-  }
-  return true;
-}
-
-std::array<Eigen::Vector2d, 4> MatchRightCorners(const RectangleObservation& obs,
-                                                 const Transform& T_left_rect) {
-  // The right quad's cyclic shift whose corners, triangulated with the left
-  // ones, reproject best: pure stereo geometry, so a poor monocular estimate
-  // cannot mismatch the corners. T_left_rect only orders the left corners.
-  const auto q = PositiveOrder(obs.right_quad->corners);
-  const auto model = RectangleCorners(obs.width_mm, obs.height_mm);
-  std::array<Eigen::Vector2d, 4> left;
-  for (int i = 0; i < 4; ++i) {
-    const auto px = obs.left->Project(T_left_rect * model[i]);
-    left[i] = px ? *px : Eigen::Vector2d::Zero();
-  }
-  // Snap the projected left corners to the observed ones (same order).
-  const auto lq = PositiveOrder(obs.left_quad->corners);
-  for (auto& l : left) {
-    int bi = 0;
-    for (int j = 1; j < 4; ++j)
-      if ((lq[j] - l).squaredNorm() < (lq[bi] - l).squaredNorm()) bi = j;
-    l = lq[bi];
-  }
-  double best = std::numeric_limits<double>::infinity();
-  int bs = 0;
-  for (int s = 0; s < 4; ++s) {
-    double e = 0;
-    for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector2d& r = q[(i + s) % 4];
-      const Eigen::Vector3d P = TriangulateMidpoint(obs.left->Unproject(left[i]), obs.right->Unproject(r), obs.T_right_left);
-      const auto pl = obs.left->Project(P);
-      const auto pr = obs.right->Project(obs.T_right_left * P);
-      e += (pl && pr) ? (*pl - left[i]).squaredNorm() + (*pr - r).squaredNorm() : 1e12;
-    }
-    if (e < best) best = e, bs = s;
-  }
-  return Shift(q, bs);
-}
-
-void FinishEstimate(const RectangleObservation& obs, const CommonEstimatorParams& cp,
-                    double symmetry_margin_rad, PoseEstimate* est) {
-  const double w = obs.width_mm, h = obs.height_mm;
-  est->residuals_px.clear();
-  if (est->left_corners) {
-    for (double r : CornerResidualsPx(est->T_cam_rect, w, h, *obs.left, *est->left_corners))
-      est->residuals_px.push_back(r);
-  }
-  const bool stereo = est->right_corners && obs.right;
-  if (stereo) {
-    for (double r : CornerResidualsPx(obs.T_right_left * est->T_cam_rect, w, h, *obs.right, *est->right_corners))
-      est->residuals_px.push_back(r);
-  }
-  double ss = 0;
-  for (double r : est->residuals_px) ss += r * r;
-  est->rms_px = est->residuals_px.empty() ? 0 : std::sqrt(ss / est->residuals_px.size());
-  // The a-posteriori σ: 2 coordinates per residual, 6 pose parameters. With one
-  // camera (8 coordinates, 2 degrees of freedom) it is very uncertain, so it is
-  // used for stereo estimates only; the fixed pixel_sigma otherwise.
-  double sigma = cp.pixel_sigma;
-  const int dof = 2 * static_cast<int>(est->residuals_px.size()) - 6;
-  if (cp.sigma_from_residuals && stereo && dof > 0 && std::isfinite(ss))
-    sigma = std::max(1e-3, std::sqrt(ss / dof));  // (floor: exact corners are not infinitely certain)
-  est->covariance = CornerPoseCovariance(est->T_cam_rect, w, h, *obs.left, stereo ? obs.right : nullptr,
-                                         stereo ? &obs.T_right_left : nullptr, sigma);
-  const Eigen::Vector3d a = est->T_cam_rect.linear().col(2);
-  const Eigen::Vector3d p = est->T_cam_rect.translation();
-  const double tilt = std::acos(std::clamp(a.dot(p.normalized()), -1.0, 1.0));
-  if (tilt < RadFromDeg(cp.fronto_parallel_deg)) AddFlag(est, "near_fronto_parallel");
-  if (symmetry_margin_rad < RadFromDeg(cp.symmetry_margin_deg)) AddFlag(est, "symmetry_ambiguous");
-  if ((obs.left_quad && obs.left_quad->occluded_corner) || (obs.right_quad && obs.right_quad->occluded_corner))
-    AddFlag(est, "occluded_corner");
-  est->ok = true;
-}
-
 namespace {
 
 class ShapeConstraint : public PoseEstimator {
  public:
-  explicit ShapeConstraint(const Value& p) : cp_(CommonEstimatorParams::From(p)) {}
+  explicit ShapeConstraint(const PlainEstimatorOptions& o) : cp_(o.common) {}
   PoseEstimate Estimate(const RectangleObservation& obs) const override {
     PoseEstimate est;
     if (!CheckObservation(obs, false, &est)) return est;
@@ -168,17 +40,17 @@ class ShapeConstraint : public PoseEstimator {
   }
 
  private:
-  CommonEstimatorParams cp_;
+  CommonEstimatorOptions cp_;
 };
 
 class ShapeConstraintStereo : public PoseEstimator {
  public:
-  explicit ShapeConstraintStereo(const Value& p)
-      : cp_(CommonEstimatorParams::From(p)),
-        fallback_(p.GetBool("monocular_fallback", true)),
-        refine_(p.GetBool("refine", true)),
-        edges_(p.GetBool("refine_edges", true)),
-        max_iterations_(static_cast<int>(p.GetInt("max_iterations", 20))) {}
+  explicit ShapeConstraintStereo(const ShapeConstraintStereoOptions& o)
+      : cp_(o.common),
+        fallback_(o.monocular_fallback),
+        refine_(o.refine),
+        edges_(o.refine_edges),
+        max_iterations_(o.max_iterations) {}
 
   PoseEstimate Estimate(const RectangleObservation& obs) const override {
     PoseEstimate est;
@@ -225,8 +97,7 @@ class ShapeConstraintStereo : public PoseEstimator {
         const auto model = RectangleCorners(w, h);
         std::vector<Eigen::Vector3d> M(model.begin(), model.end()), P(4);
         for (int i = 0; i < 4; ++i)
-          P[i] = TriangulateMidpoint(obs.left->Unproject((*est.left_corners)[i]), obs.right->Unproject(rc[i]),
-                                     obs.T_right_left);
+          P[i] = TriangulatePixels(obs, (*est.left_corners)[i], rc[i]);
         const Transform T_tri = FitRigid(M, P);
         if (T_tri.linear().allFinite() && T_tri.translation().z() > 0) inits.push_back(T_tri);
       }
@@ -258,11 +129,11 @@ class ShapeConstraintStereo : public PoseEstimator {
       // (140 x 100 at 60 degrees), both images together cannot. Seeded by the
       // triangulated corners under that assignment; kept only if it fits better.
       if (std::abs(w - h) > 1e-6) {
-        const std::array<Eigen::Vector2d, 4> L1 = Shift(L0, 1), R1 = Shift(rc, 1);
+        const std::array<Eigen::Vector2d, 4> L1 = ShiftCorners(L0, 1), R1 = ShiftCorners(rc, 1);
         const auto model = RectangleCorners(w, h);
         std::vector<Eigen::Vector3d> M(model.begin(), model.end()), P(4);
         for (int i = 0; i < 4; ++i)
-          P[i] = TriangulateMidpoint(obs.left->Unproject(L1[i]), obs.right->Unproject(R1[i]), obs.T_right_left);
+          P[i] = TriangulatePixels(obs, L1[i], R1[i]);
         Transform T1 = FitRigid(M, P);
         if (T1.linear().allFinite() && T1.translation().z() > 0) {
           double c1 = cost_for(T1, L1, R1);
@@ -313,14 +184,14 @@ class ShapeConstraintStereo : public PoseEstimator {
   }
 
  private:
-  CommonEstimatorParams cp_;
+  CommonEstimatorOptions cp_;
   bool fallback_, refine_, edges_;
   int max_iterations_;
 };
 
 class StereoTriangulation : public PoseEstimator {
  public:
-  explicit StereoTriangulation(const Value& p) : cp_(CommonEstimatorParams::From(p)) {}
+  explicit StereoTriangulation(const PlainEstimatorOptions& o) : cp_(o.common) {}
   PoseEstimate Estimate(const RectangleObservation& obs) const override {
     PoseEstimate est;
     if (!CheckObservation(obs, true, &est)) return est;
@@ -332,11 +203,11 @@ class StereoTriangulation : public PoseEstimator {
     std::vector<Eigen::Vector3d> P(4);
     std::array<Eigen::Vector2d, 4> rq = rq0;
     for (int s = 0; s < 4; ++s) {
-      const auto rs = Shift(rq0, s);
+      const auto rs = ShiftCorners(rq0, s);
       std::vector<Eigen::Vector3d> Ps(4);
       double e = 0;
       for (int i = 0; i < 4; ++i) {
-        Ps[i] = TriangulateMidpoint(obs.left->Unproject(lq[i]), obs.right->Unproject(rs[i]), obs.T_right_left);
+        Ps[i] = TriangulatePixels(obs, lq[i], rs[i]);
         const auto pl = obs.left->Project(Ps[i]);
         const auto pr = obs.right->Project(obs.T_right_left * Ps[i]);
         e += (pl && pr) ? (*pl - lq[i]).squaredNorm() + (*pr - rs[i]).squaredNorm() : 1e12;
@@ -365,48 +236,33 @@ class StereoTriangulation : public PoseEstimator {
     const Transform Tc = CanonicalRectanglePose(T, w, h, obs.prior_T_cam_rect, &margin);
     const Transform S = T.inverse() * Tc;
     est.T_cam_rect = Tc;
-    est.left_corners = ReorderForSymmetry(Shift(lq, bt), S, w, h);
-    est.right_corners = ReorderForSymmetry(Shift(rq, bt), S, w, h);
+    est.left_corners = ReorderForSymmetry(ShiftCorners(lq, bt), S, w, h);
+    est.right_corners = ReorderForSymmetry(ShiftCorners(rq, bt), S, w, h);
     FinishEstimate(obs, cp_, margin, &est);
     return est;
   }
 
  private:
-  CommonEstimatorParams cp_;
+  CommonEstimatorOptions cp_;
 };
 
 }  // namespace
 
-ParamSchema ShapeConstraintSchema() {
-  ParamSchema s;
-  CommonEstimatorParams::AddTo(s);
-  return s;
-}
+ParamSchema ShapeConstraintSchema() { return SchemaFor<PlainEstimatorOptions>(); }
 std::unique_ptr<PoseEstimator> MakeShapeConstraint(const Value& p) {
-  return std::make_unique<ShapeConstraint>(p);
+  return std::make_unique<ShapeConstraint>(OptionsFromValue<PlainEstimatorOptions>(p, "pose_estimator/shape_constraint"));
 }
 
-ParamSchema ShapeConstraintStereoSchema() {
-  ParamSchema s;
-  CommonEstimatorParams::AddTo(s);
-  s.Bool("monocular_fallback", true, "with no right quadrilateral, answer from the left camera (flagged)")
-      .Bool("refine", true, "refine the fused estimate on both images' corner reprojection (Ceres)")
-      .Bool("refine_edges", true,
-            "finally refine on the sides' sub-pixel edge samples (point-to-line) when the detector gave them")
-      .Integer("max_iterations", 20, "Levenberg-Marquardt iterations of the refinement");
-  return s;
-}
+ParamSchema ShapeConstraintStereoSchema() { return SchemaFor<ShapeConstraintStereoOptions>(); }
 std::unique_ptr<PoseEstimator> MakeShapeConstraintStereo(const Value& p) {
-  return std::make_unique<ShapeConstraintStereo>(p);
+  return std::make_unique<ShapeConstraintStereo>(
+      OptionsFromValue<ShapeConstraintStereoOptions>(p, "pose_estimator/shape_constraint_stereo"));
 }
 
-ParamSchema StereoTriangulationSchema() {
-  ParamSchema s;
-  CommonEstimatorParams::AddTo(s);
-  return s;
-}
+ParamSchema StereoTriangulationSchema() { return SchemaFor<PlainEstimatorOptions>(); }
 std::unique_ptr<PoseEstimator> MakeStereoTriangulation(const Value& p) {
-  return std::make_unique<StereoTriangulation>(p);
+  return std::make_unique<StereoTriangulation>(
+      OptionsFromValue<PlainEstimatorOptions>(p, "pose_estimator/stereo_triangulation"));
 }
 
 }  // namespace vgrasp::perception

@@ -151,33 +151,10 @@ inline float Bilinear(const cv::Mat& img, double x, double y, bool* ok) {
   return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
 }
 
-struct Params {
-  ColorSpec color;
-  double min_area_px = 150;
-  int morph_px = 1;
-  int step = 4;
-  int max_quads = 4;
-  double min_boundary_fraction = 0.6;
-  double max_edge_rms_px = 0.8;
-  double occlusion_px = 4;
-  double min_side_px = 8;
-  double edge_window_px = 0;
-};
-
 class RectVertices : public FeatureDetector {
  public:
-  explicit RectVertices(const Value& p) {
-    p_.color = ColorSpec::From(p);
-    p_.min_area_px = p.GetDouble("min_area_px", p_.min_area_px);
-    p_.morph_px = static_cast<int>(p.GetInt("morph_px", p_.morph_px));
-    p_.step = std::max<int>(1, static_cast<int>(p.GetInt("coarse_step", p_.step)));
-    p_.max_quads = static_cast<int>(p.GetInt("max_quads", p_.max_quads));
-    p_.min_boundary_fraction = p.GetDouble("min_boundary_fraction", p_.min_boundary_fraction);
-    p_.max_edge_rms_px = p.GetDouble("max_edge_rms_px", p_.max_edge_rms_px);
-    p_.occlusion_px = p.GetDouble("occlusion_px", p_.occlusion_px);
-    p_.min_side_px = p.GetDouble("min_side_px", p_.min_side_px);
-    p_.edge_window_px = p.GetDouble("edge_window_px", p_.edge_window_px);
-    PrepareColor(p_.color);
+  explicit RectVertices(const RectVerticesOptions& o) : p_(o), color_(ColorSpec::From(o.color)) {
+    PrepareColor(color_);
   }
 
   Features Detect(const Image& image, const CameraModel* camera) const override {
@@ -190,9 +167,9 @@ class RectVertices : public FeatureDetector {
     std::vector<std::string> reasons;
     int candidates = 0;
     const ImageRect vr = image.ValidRect();  // tracking window: scan only the valid region
-    for (const cv::Rect& roi : CoarseRegions(bgr, p_.color, p_.step, p_.min_area_px, 2 * p_.step + 6,
+    for (const cv::Rect& roi : CoarseRegions(bgr, color_, p_.coarse_step, p_.min_area_px, 2 * p_.coarse_step + 6,
                                              cv::Rect(vr.x, vr.y, vr.width, vr.height))) {
-      for (const ColorBlob& c : FineComponents(bgr, roi, p_.color, p_.morph_px, p_.min_area_px)) {
+      for (const ColorBlob& c : FineComponents(bgr, roi, color_, p_.morph_px, p_.min_area_px)) {
         ++candidates;
         Blob b;
         b.centroid = {c.centroid.x, c.centroid.y};
@@ -219,9 +196,9 @@ class RectVertices : public FeatureDetector {
     if (static_cast<int>(f.quads.size()) > p_.max_quads) f.quads.resize(p_.max_quads);
     if (f.quads.empty()) {
       if (candidates == 0) {
-        f.message = "no " + p_.color.name + " region of at least " + std::to_string(int(p_.min_area_px)) + " px";
+        f.message = "no " + color_.name + " region of at least " + std::to_string(int(p_.min_area_px)) + " px";
       } else {
-        f.message = "no " + p_.color.name + " quadrilateral: ";
+        f.message = "no " + color_.name + " quadrilateral: ";
         for (size_t i = 0; i < reasons.size(); ++i) f.message += (i ? "; " : "") + reasons[i];
       }
     }
@@ -342,7 +319,7 @@ class RectVertices : public FeatureDetector {
     const cv::Rect area = cv::Rect(c.bbox.x - 8, c.bbox.y - 8, c.bbox.width + 16, c.bbox.height + 16) &
                           cv::Rect(0, 0, bgr.cols, bgr.rows);
     cv::Mat score = ScratchMat(kScratchScore, area.height, area.width, CV_32F);
-    ColorScore(bgr(area), p_.color, &score);
+    ColorScore(bgr(area), color_, &score);
     const Eigen::Vector2d off(area.x, area.y);
     const float* const score_data = score.ptr<float>();
     const size_t score_step = score.step1();
@@ -607,30 +584,17 @@ class RectVertices : public FeatureDetector {
     return true;
   }
 
-  Params p_;
+  RectVerticesOptions p_;
+  ColorSpec color_;
 };
 
 }  // namespace
 
-ParamSchema RectVerticesSchema() {
-  ParamSchema s;
-  ColorSpec::AddParams(s, "red");
-  s.Number("min_area_px", 150, "smallest blob considered (px)")
-      .Integer("morph_px", 1, "opening radius (px) removing speckle; 0 = none")
-      .Integer("coarse_step", 4, "subsampling of the candidate-finding pass (1 = full resolution)")
-      .Integer("max_quads", 4, "report at most this many quadrilaterals, largest first")
-      .Number("min_boundary_fraction", 0.6, "share of the blob boundary that must lie on the four sides")
-      .Number("max_edge_rms_px", 0.8, "largest RMS of the sub-pixel side fits (px)")
-      .Number("occlusion_px", 4, "a corner farther than this from the blob boundary is 'occluded' (px)")
-      .Number("min_side_px", 8, "shortest side accepted (px)")
-      .Number("edge_window_px", 0,
-              "half-width (px) of an optional second, side-centred edge profile: less noise, slight "
-              "inward bias under noise (see rect_vertices.cpp); 0 = one wide pass only");
-  return s;
-}
+ParamSchema RectVerticesSchema() { return SchemaFor<RectVerticesOptions>(); }
 
 std::unique_ptr<FeatureDetector> MakeRectVertices(const Value& params) {
-  return std::make_unique<RectVertices>(params);
+  return std::make_unique<RectVertices>(
+      OptionsFromValue<RectVerticesOptions>(params, "feature_detector/rect_vertices"));
 }
 
 }  // namespace vgrasp::perception

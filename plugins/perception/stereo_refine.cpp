@@ -9,7 +9,8 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "components.h"
+#include "side_samples.h"
+#include "stereo_refine.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/perception/rectangle_pose.h"
 
@@ -118,56 +119,6 @@ struct EdgeCost {
   Eigen::Vector2d c_, g1_, g2_;
 };
 
-struct SideStats {
-  double n = 0;
-  Eigen::Vector2d c = Eigen::Vector2d::Zero(), g1 = Eigen::Vector2d::Zero(), g2 = Eigen::Vector2d::Zero();
-};
-
-SideStats Stats(const std::vector<Eigen::Vector2d>& pts) {
-  SideStats s;
-  s.n = static_cast<double>(pts.size());
-  for (const auto& p : pts) s.c += p / s.n;
-  Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
-  for (const auto& p : pts) S += (p - s.c) * (p - s.c).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(S);
-  s.g1 = std::sqrt(std::max(0.0, eig.eigenvalues()(0))) * eig.eigenvectors().col(0);
-  s.g2 = std::sqrt(std::max(0.0, eig.eigenvalues()(1))) * eig.eigenvectors().col(1);
-  return s;
-}
-
-// For each model side k (corner k → k+1), the quad side whose samples lie on
-// its projection under T (ideal px); false unless a one-to-one match is clear.
-bool Associate(const Quad& q, const CameraModel& cam, const Transform& T_cam_rect, double w, double h,
-               std::array<int, 4>* match) {
-  const auto model = RectangleCorners(w, h);
-  const Eigen::Vector4d k = cam.intrinsics();
-  std::array<Eigen::Vector2d, 4> u;
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector3d p = T_cam_rect * model[i];
-    if (p.z() <= 0) return false;
-    u[i] = {k[0] * p.x() / p.z() + k[2], k[1] * p.y() / p.z() + k[3]};
-  }
-  std::array<bool, 4> used{};
-  for (int m = 0; m < 4; ++m) {
-    const Eigen::Vector2d a = u[m], b = u[(m + 1) % 4];
-    const Eigen::Vector2d mid = 0.5 * (a + b);
-    int best = -1;
-    double bd = 1e300;
-    for (int j = 0; j < 4; ++j) {
-      if (q.side_points[j].size() < 3) return false;
-      Eigen::Vector2d c = Eigen::Vector2d::Zero();
-      for (const auto& p : q.side_points[j]) c += p;
-      c /= static_cast<double>(q.side_points[j].size());
-      const double d = (c - mid).norm();
-      if (d < bd) bd = d, best = j;
-    }
-    if (used[best] || bd > 0.25 * (b - a).norm() + 3) return false;
-    used[best] = true;
-    (*match)[m] = best;
-  }
-  return true;
-}
-
 // Both refinements: solve for the pose (axis-angle w, translation t, mm) to tight
 // tolerances, single-threaded (one small problem per frame).
 RefineResult SolvePose(ceres::Problem* problem, const double* w, const double* t, int max_iterations) {
@@ -202,8 +153,8 @@ RefineResult RefineStereoEdges(const RectangleObservation& obs, const Transform&
   }
   const double w = obs.width_mm, h = obs.height_mm;
   std::array<int, 4> ml, mr;
-  if (!Associate(*obs.left_quad, *obs.left, T_init, w, h, &ml) ||
-      !Associate(*obs.right_quad, *obs.right, obs.T_right_left * T_init, w, h, &mr)) {
+  if (!AssociateSides(*obs.left_quad, *obs.left, T_init, w, h, &ml) ||
+      !AssociateSides(*obs.right_quad, *obs.right, obs.T_right_left * T_init, w, h, &mr)) {
     out.message = "edge samples do not match the model's sides";
     return out;
   }
@@ -215,8 +166,8 @@ RefineResult RefineStereoEdges(const RectangleObservation& obs, const Transform&
   for (int m = 0; m < 4; ++m) {
     const Eigen::Vector3d& Xa = model[m];
     const Eigen::Vector3d& Xb = model[(m + 1) % 4];
-    const SideStats sl = Stats(obs.left_quad->side_points[ml[m]]);
-    const SideStats sr = Stats(obs.right_quad->side_points[mr[m]]);
+    const SideStats sl = SideStatistics(obs.left_quad->side_points[ml[m]]);
+    const SideStats sr = SideStatistics(obs.right_quad->side_points[mr[m]]);
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<EdgeCost, 3, 3, 3>(new EdgeCost(
                                  Xa, Xb, obs.left->intrinsics(), nullptr, std::sqrt(sl.n), sl.c, sl.g1, sl.g2)),
                              nullptr, wv, t);

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "vgrasp/camera/triangulation.h"
 #include "vgrasp/io/yaml.h"
 #include "vgrasp/math/rotation.h"
 
@@ -138,19 +139,9 @@ void Look(StageContext& ctx, const Observation& obs, const std::string& camera, 
 std::optional<Eigen::Vector3d> Triangulate(const CameraModel& left, const CameraModel& right,
                                            const Transform& T_right_left, const Eigen::Vector2d& px_left,
                                            const Eigen::Vector2d& px_right) {
-  const Transform T_left_right = T_right_left.inverse();
-  const Eigen::Vector3d d1 = left.Unproject(px_left).normalized();
-  const Eigen::Vector3d d2 = (T_left_right.linear() * right.Unproject(px_right)).normalized();
-  const Eigen::Vector3d o2 = T_left_right.translation();
-  // min |s d1 − (o2 + t d2)|² → [d1·d1  −d1·d2; d1·d2  −d2·d2] [s; t] = [d1·o2; d2·o2]
-  const double b = d1.dot(d2);
-  const double den = 1 - b * b;
-  if (den < 1e-10) return std::nullopt;
-  const double e = d1.dot(o2), f = d2.dot(o2);
-  const double s = (e - b * f) / den;
-  const double t = (b * e - f) / den;
-  if (s <= 0 || t <= 0) return std::nullopt;
-  return Eigen::Vector3d(0.5 * (s * d1 + o2 + t * d2));
+  const RayMidpoint m = TriangulateRayMidpoint(left.Unproject(px_left), right.Unproject(px_right), T_right_left);
+  if (!m.ok || m.range_left <= 0 || m.range_right <= 0) return std::nullopt;
+  return m.p_left;
 }
 
 std::optional<StereoMark> MatchStereoBlobs(const StageContext& ctx, const Sighting& left, const Sighting& right,

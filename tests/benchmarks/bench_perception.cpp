@@ -35,9 +35,49 @@ namespace {
 
 using namespace vgrasp::testing;
 
-const char* kEstimators[] = {"shape_constraint", "ippe", "stereo_triangulation", "shape_constraint_stereo"};
+// Estimators compared; BENCH_ESTIMATORS="a;b:key=value,key=value" replaces the list
+// (variants with parameters). The last one is the default whose ratio to the
+// bound is reported (shape_ml_stereo).
+std::vector<std::string> EstimatorSpecs() {
+  std::vector<std::string> v = {"shape_constraint", "ippe", "stereo_triangulation", "shape_constraint_stereo",
+                                "shape_ml", "shape_ml_stereo"};
+  if (const char* e = std::getenv("BENCH_ESTIMATORS")) {
+    v.clear();
+    std::string s = e;
+    for (size_t a = 0; a <= s.size();) {
+      const size_t b = std::min(s.find(';', a), s.size());
+      if (b > a) v.push_back(s.substr(a, b - a));
+      a = b + 1;
+    }
+  }
+  return v;
+}
+const std::vector<std::string> kEstimators = EstimatorSpecs();
+const int kNumEstimators = static_cast<int>(kEstimators.size());
+const int kDefaultStereo = kNumEstimators - 1;
+
+std::unique_ptr<PoseEstimator> MakeEstimator(const std::string& spec);
 
 Registry& Reg() { return PerceptionRegistry(); }
+
+// "name:key=value,key=value" (numbers, true/false).
+std::unique_ptr<PoseEstimator> MakeEstimator(const std::string& spec) {
+  const size_t c = spec.find(':');
+  Value p = Value::Map();
+  if (c != std::string::npos) {
+    std::string rest = spec.substr(c + 1);
+    for (size_t a = 0; a < rest.size();) {
+      const size_t b = std::min(rest.find(',', a), rest.size());
+      const std::string kv = rest.substr(a, b - a);
+      const size_t eq = kv.find('=');
+      const std::string k = kv.substr(0, eq), v = kv.substr(eq + 1);
+      if (v == "true" || v == "false") p.Set(k, v == "true");
+      else p.Set(k, std::atof(v.c_str()));
+      a = b + 1;
+    }
+  }
+  return Reg().Create<PoseEstimator>(spec.substr(0, c), p);
+}
 
 using Rig = SimRig;
 using Pair = SimPair;
@@ -67,15 +107,15 @@ void AccuracyTable(bool quick) {
   if (std::getenv("BENCH_EDGE_WINDOW")) dp.Set("edge_window_px", std::atof(std::getenv("BENCH_EDGE_WINDOW")));
   auto det = Reg().Create<FeatureDetector>("rect_vertices", dp);
   std::vector<std::unique_ptr<PoseEstimator>> est;
-  for (const char* n : kEstimators) est.push_back(Reg().Create<PoseEstimator>(n));
+  for (const auto& n : kEstimators) est.push_back(MakeEstimator(n));
   const int trials = quick ? 6 : 50;
   std::printf("\n## Accuracy (%d random poses per row: any tilt axis, roll ±10°, centre within ±4%% of the distance)\n", trials);
   std::printf("rotation error deg: median / p90; translation error mm: median / p90; CRB = RMS bound of the\n"
               "stereo corner model at the measured corner noise σc (px). Failures counted in 'fail'.\n\n");
   std::printf("| size | dist mm | tilt° | noise | σc px | bias px | fail |");
-  for (const char* n : kEstimators) std::printf(" %s rot | %s mm |", n, n);
+  for (const auto& n : kEstimators) std::printf(" %s rot | %s mm |", n.c_str(), n.c_str());
   std::printf(" CRB rot | CRB mm | stereo/CRB rot | stereo/CRB mm |\n|");
-  for (int i = 0; i < 7 + 2 * 4 + 4; ++i) std::printf("---|");
+  for (int i = 0; i < 7 + 2 * kNumEstimators + 4; ++i) std::printf("---|");
   std::printf("\n");
   const std::vector<std::pair<double, double>> sizes = {{100, 100}, {140, 100}};
   const std::vector<double> dists = quick ? std::vector<double>{500, 2000} : std::vector<double>{500, 1000, 1500, 2000};
@@ -87,7 +127,7 @@ void AccuracyTable(bool quick) {
     for (double dist : dists)
       for (double tilt : tilts)
         for (double noise : noises) {
-          std::vector<std::vector<double>> rot(4), pos(4);
+          std::vector<std::vector<double>> rot(kNumEstimators), pos(kNumEstimators);
           std::vector<double> crb_rot, crb_pos, stereo_rms_r, stereo_rms_p;
           double corner_ss = 0, outward = 0;
           int corner_n = 0, fail = 0;
@@ -132,7 +172,7 @@ void AccuracyTable(bool quick) {
           }
           const double sigma_c = corner_n ? std::sqrt(corner_ss / corner_n) : NAN;
           for (size_t k = 0; k < truths.size(); ++k) {
-            for (int e = 0; e < 4; ++e) {
+            for (int e = 0; e < kNumEstimators; ++e) {
               const PoseEstimate r = est[e]->Estimate(observations[k]);
               if (!r.ok) {
                 rot[e].push_back(180);
@@ -142,7 +182,7 @@ void AccuracyTable(bool quick) {
               const PoseDifference d = CompareRectanglePoses(truths[k], r.T_cam_rect, w, h);
               rot[e].push_back(DegFromRad(d.rotation_rad));
               pos[e].push_back(d.translation_mm);
-              if (e == 3 && std::getenv("BENCH_DUMP")) {
+              if (e == kDefaultStereo && std::getenv("BENCH_DUMP")) {
                 Value pv = Value::Map();
                 pv.Set("refine_edges", false);
                 static auto corner_only = Reg().Create<PoseEstimator>("shape_constraint_stereo", pv);
@@ -180,11 +220,11 @@ void AccuracyTable(bool quick) {
           };
           std::printf("| %gx%g | %g | %g | %g | %.3f | %+.4f | %d |", w, h, dist, tilt, noise, sigma_c,
                       corner_n ? outward / (corner_n / 8) : NAN, fail);
-          for (int e = 0; e < 4; ++e)
+          for (int e = 0; e < kNumEstimators; ++e)
             std::printf(" %.3f / %.3f | %.3f / %.3f |", Quantile(rot[e], 0.5), Quantile(rot[e], 0.9),
                         Quantile(pos[e], 0.5), Quantile(pos[e], 0.9));
           const double cr = rms(crb_rot), cp = rms(crb_pos);
-          std::printf(" %.3f | %.3f | %.2f | %.2f |\n", cr, cp, rms(rot[3]) / cr, rms(pos[3]) / cp);
+          std::printf(" %.3f | %.3f | %.2f | %.2f |\n", cr, cp, rms(rot[kDefaultStereo]) / cr, rms(pos[kDefaultStereo]) / cp);
           std::fflush(stdout);
         }
 }
@@ -214,8 +254,9 @@ void Table3(bool quick) {
     o.right_quad = fr.quads[0];
     obs.push_back(o);
   }
-  for (const char* name : kEstimators) {
-    auto est = Reg().Create<PoseEstimator>(name);
+  for (const auto& spec : kEstimators) {
+    const char* name = spec.c_str();
+    auto est = MakeEstimator(spec);
     std::vector<Twist> xi;
     double er = 0, ep = 0;
     for (const auto& o : obs) {
@@ -349,10 +390,12 @@ BENCHMARK_CAPTURE(BM_Estimate, shape_constraint, "shape_constraint")->Unit(bench
 BENCHMARK_CAPTURE(BM_Estimate, ippe, "ippe")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Estimate, stereo_triangulation, "stereo_triangulation")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Estimate, shape_constraint_stereo, "shape_constraint_stereo")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Estimate, shape_ml, "shape_ml")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Estimate, shape_ml_stereo, "shape_ml_stereo")->Unit(benchmark::kMicrosecond);
 
 void BM_FullPipelineStereoPair(benchmark::State& st) {
   auto det = Reg().Create<FeatureDetector>("rect_vertices");
-  auto est = Reg().Create<PoseEstimator>("shape_constraint_stereo");
+  auto est = Reg().Create<PoseEstimator>("shape_ml_stereo");
   auto& f = Speed();
   for (auto _ : st) {
     RectangleObservation o;

@@ -28,3 +28,8 @@ endif()
 # color_segmentation.cpp is compiled in (internal to the plugin).
 vgrasp_add_test(perception_color_lut SOURCES test_color_lut.cpp
                 ${PROJECT_SOURCE_DIR}/plugins/perception/color_segmentation.cpp LINK opencv_core opencv_imgproc)
+# The maximum-likelihood estimators (shape_ml_stereo, shape_ml) on exact
+# synthetic edge samples and corners, against the Cramér–Rao bounds of the
+# measurements they use; option validation of every perception component.
+vgrasp_add_test(perception_shape_ml SOURCES test_shape_ml.cpp LINK ${OpenCV_LIBS})
+add_dependencies(perception_shape_ml perception)

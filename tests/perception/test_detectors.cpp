@@ -79,13 +79,13 @@ TEST(ColorMarks, BadColourParametersAreConfigErrors) {
   expect_config_error(p, "custom needs hue_deg");
   p = Value::Map();
   p.Set("hue_deg", Value::List({Value(10.0), Value(400.0)}));
-  expect_config_error(p, "hue_deg must be [lo, hi]");
+  expect_config_error(p, "'hue_deg' element 1 must be in [0, 360]");
   p = Value::Map();
   p.Set("sat_min", 300);
-  expect_config_error(p, "sat_min must be 0-255");
+  expect_config_error(p, "'sat_min' must be in [0, 255]");
   p = Value::Map();
   p.Set("val_min", -1);
-  expect_config_error(p, "val_min must be 0-255");
+  expect_config_error(p, "'val_min' must be in [0, 255]");
 }
 
 TEST(RectVertices, TwoHiddenCornersAreRejected) {

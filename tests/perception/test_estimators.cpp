@@ -235,7 +235,7 @@ TEST(PoseEstimators, BadParameterIsAConfigError) {
     PerceptionRegistry().Create<PoseEstimator>("shape_constraint", p);
     ADD_FAILURE() << "pixel_sigma 0 accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("pixel_sigma must be > 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'pixel_sigma' must be > 0"), std::string::npos) << e.what();
   }
 }
 

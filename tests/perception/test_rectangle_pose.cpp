@@ -6,6 +6,7 @@
 #include <random>
 
 #include "perception_fixtures.h"
+#include "vgrasp/camera/triangulation.h"
 #include "vgrasp/math/rotation.h"
 #include "vgrasp/perception/rectangle_pose.h"
 
@@ -177,12 +178,17 @@ TEST(FitRigid, RecoversTransformExactly) {
   EXPECT_LT(d.translation_mm, 1e-9);
 }
 
-TEST(TriangulateMidpoint, ExactForExactRays) {
+TEST(TriangulateRayMidpoint, ExactForExactRaysAndRangesAlongTheRays) {
   const Transform T_rl = testing::ChapterTRightLeft();
   const Eigen::Vector3d P(35, -60, 950);
   const Eigen::Vector3d pr = T_rl * P;
-  const Eigen::Vector3d X = TriangulateMidpoint(P / P.z(), pr / pr.z(), T_rl);
-  EXPECT_LT((X - P).norm(), 1e-9);
+  const RayMidpoint m = TriangulateRayMidpoint(P / P.z(), pr / pr.z(), T_rl);
+  ASSERT_TRUE(m.ok);
+  EXPECT_LT((m.p_left - P).norm(), 1e-9);
+  EXPECT_NEAR(m.range_left, P.norm(), 1e-9);
+  EXPECT_NEAR(m.range_right, pr.norm(), 1e-9);
+  // Parallel rays (a point at infinity) are refused, not answered.
+  EXPECT_FALSE(TriangulateRayMidpoint({0, 0, 1}, T_rl.linear() * Eigen::Vector3d(0, 0, 1), T_rl).ok);
 }
 
 // Monte Carlo: independent Gaussian corner noise σ. The chapter's estimator is

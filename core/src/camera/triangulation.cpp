@@ -38,25 +38,16 @@ bool Residuals(const StereoRig& rig, const Eigen::Vector2d& pl, const Eigen::Vec
 
 Triangulation Midpoint(const StereoRig& rig, const Eigen::Vector2d& pl, const Eigen::Vector2d& pr) {
   Triangulation t;
-  const Transform T_left_right = rig.T_left_right();
-  const Eigen::Vector3d dl = rig.left().Unproject(pl).normalized();
-  const Eigen::Vector3d dr = (T_left_right.linear() * rig.right().Unproject(pr)).normalized();
-  const Eigen::Vector3d c = T_left_right.translation();
-  // min |s dl − (c + u dr)|²  →  [1 −b; b −1][s; u] = [dl·c; dr·c], b = dl·dr.
-  const double b = dl.dot(dr);
-  const double det = 1 - b * b;
-  if (det < 1e-12) {
+  const RayMidpoint m = TriangulateRayMidpoint(rig.left().Unproject(pl), rig.right().Unproject(pr), rig.T_right_left());
+  if (!m.ok) {
     t.message = "the two rays are parallel: the point is at infinity";
     return t;
   }
-  const double e = dl.dot(c), f = dr.dot(c);
-  const double s = (e - b * f) / det;
-  const double u = (b * e - f) / det;
-  if (s <= 0 || u <= 0) {
+  if (m.range_left <= 0 || m.range_right <= 0) {
     t.message = "the rays meet behind a camera";
     return t;
   }
-  t.p_left = 0.5 * (s * dl + c + u * dr);
+  t.p_left = m.p_left;
   Residuals(rig, pl, pr, &t);
   return t;
 }
@@ -139,6 +130,25 @@ Triangulation Optimal(const StereoRig& rig, const Eigen::Vector2d& pl, const Eig
 }
 
 }  // namespace
+
+RayMidpoint TriangulateRayMidpoint(const Eigen::Vector3d& ray_left, const Eigen::Vector3d& ray_right,
+                                   const Transform& T_right_left) {
+  RayMidpoint m;
+  const Transform T_left_right = T_right_left.inverse();
+  const Eigen::Vector3d dl = ray_left.normalized();
+  const Eigen::Vector3d dr = (T_left_right.linear() * ray_right).normalized();
+  const Eigen::Vector3d c = T_left_right.translation();
+  // min |s dl − (c + u dr)|²  →  [1 −b; b −1][s; u] = [dl·c; dr·c], b = dl·dr.
+  const double b = dl.dot(dr);
+  const double det = 1 - b * b;
+  if (!(det >= 1e-12)) return m;
+  const double e = dl.dot(c), f = dr.dot(c);
+  m.range_left = (e - b * f) / det;
+  m.range_right = (b * e - f) / det;
+  m.p_left = 0.5 * (m.range_left * dl + c + m.range_right * dr);
+  m.ok = true;
+  return m;
+}
 
 Triangulation Triangulate(const StereoRig& rig, const Eigen::Vector2d& px_left,
                           const Eigen::Vector2d& px_right, TriangulationMethod method) {

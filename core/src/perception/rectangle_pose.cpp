@@ -218,28 +218,23 @@ Matrix6d CornerPoseCovariance(const Transform& T, double width_mm, double height
                               const Transform* T_right_left, double sigma_px) {
   const auto model = RectangleCorners(width_mm, height_mm);
   const int ncam = (right && T_right_left) ? 2 : 1;
-  auto project_all = [&](const Transform& Tp, Eigen::VectorXd* out) {
-    out->resize(8 * ncam);
-    for (int c = 0; c < ncam; ++c) {
-      for (int i = 0; i < 4; ++i) {
-        const Eigen::Vector3d P_left = Tp * model[i];
-        const auto px = c == 0 ? left.Project(P_left) : right->Project(*T_right_left * P_left);
-        if (!px) return false;
-        out->segment<2>(8 * c + 2 * i) = *px;
-      }
-    }
-    return true;
-  };
+  // J = ∂(pixels)/∂ξ for T·Exp(ξ): the corner moves by R·(v + ω × X) in the
+  // left frame, so ∂p/∂v = R, ∂p/∂ω = −R [X]×; then through each camera.
+  const Eigen::Matrix3d R = T.linear();
   Eigen::MatrixXd J(8 * ncam, 6);
-  for (int k = 0; k < 6; ++k) {
-    const double h = k < 3 ? 1e-4 : 1e-6;  // mm, rad
-    Twist xi = Twist::Zero();
-    xi(k) = h;
-    Eigen::VectorXd fp, fm;
-    if (!project_all(T * ExpSe3(xi), &fp) || !project_all(T * ExpSe3(-xi), &fm)) {
-      return Matrix6d::Constant(std::numeric_limits<double>::infinity());
+  for (int c = 0; c < ncam; ++c) {
+    const Eigen::Matrix3d Rc = c == 0 ? Eigen::Matrix3d::Identity() : Eigen::Matrix3d(T_right_left->linear());
+    const CameraModel& cam = c == 0 ? left : *right;
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d P_left = T * model[i];
+      Eigen::Matrix<double, 2, 3> dpx;
+      const auto px = cam.ProjectWithJacobians(c == 0 ? P_left : *T_right_left * P_left, &dpx, nullptr);
+      if (!px) return Matrix6d::Constant(std::numeric_limits<double>::infinity());
+      Eigen::Matrix3d skew;
+      skew << 0, -model[i].z(), model[i].y(), model[i].z(), 0, -model[i].x(), -model[i].y(), model[i].x(), 0;
+      J.block<2, 3>(8 * c + 2 * i, 0) = dpx * Rc * R;
+      J.block<2, 3>(8 * c + 2 * i, 3) = -dpx * Rc * R * skew;
     }
-    J.col(k) = (fp - fm) / (2 * h);
   }
   const Matrix6d JtJ = J.transpose() * J;
   Eigen::JacobiSVD<Matrix6d> svd(JtJ, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -270,20 +265,6 @@ Transform FitRigid(const std::vector<Eigen::Vector3d>& model,
   D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
   const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
   return MakeTransform(R, cs - R * cm);
-}
-
-Eigen::Vector3d TriangulateMidpoint(const Eigen::Vector3d& ray_left, const Eigen::Vector3d& ray_right,
-                                    const Transform& T_right_left) {
-  const Transform T_left_right = T_right_left.inverse();
-  const Eigen::Vector3d c_r = T_left_right.translation();
-  const Eigen::Vector3d d_l = ray_left.normalized();
-  const Eigen::Vector3d d_r = (T_left_right.linear() * ray_right).normalized();
-  // min |s d_l − (c_r + t d_r)|²
-  Eigen::Matrix<double, 3, 2> A;
-  A.col(0) = d_l;
-  A.col(1) = -d_r;
-  const Eigen::Vector2d st = A.colPivHouseholderQr().solve(c_r);
-  return 0.5 * (st(0) * d_l + c_r + st(1) * d_r);
 }
 
 std::array<Eigen::Vector2d, 4> ReorderForSymmetry(const std::array<Eigen::Vector2d, 4>& corners,

@@ -36,6 +36,19 @@ struct Triangulation {
   int iterations = 0; // Optimal only
 };
 
+// The midpoint of the shortest segment between two rays (the one midpoint
+// triangulation of vgrasp): `ray_left` from the left camera's origin in the left
+// frame, `ray_right` from the right camera's origin in the right frame (any
+// length). Ranges are along the unit rays (> 0: in front of that camera).
+// ok = false only for (near-)parallel rays.
+struct RayMidpoint {
+  bool ok = false;
+  Eigen::Vector3d p_left = Eigen::Vector3d::Zero();  // mm, left camera frame
+  double range_left = 0, range_right = 0;            // mm along each unit ray
+};
+RayMidpoint TriangulateRayMidpoint(const Eigen::Vector3d& ray_left, const Eigen::Vector3d& ray_right,
+                                   const Transform& T_right_left);
+
 Triangulation Triangulate(const StereoRig& rig, const Eigen::Vector2d& px_left,
                           const Eigen::Vector2d& px_right,
                           TriangulationMethod method = TriangulationMethod::kOptimal);

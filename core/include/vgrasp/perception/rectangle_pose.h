@@ -95,11 +95,6 @@ Matrix6d CornerPoseCovariance(const Transform& T_cam_rect, double width_mm, doub
 Transform FitRigid(const std::vector<Eigen::Vector3d>& model,
                    const std::vector<Eigen::Vector3d>& measured);
 
-// Midpoint triangulation of one point from two normalised rays (left ray in the
-// left frame, right ray in the right frame). Returns the point in the LEFT frame.
-Eigen::Vector3d TriangulateMidpoint(const Eigen::Vector3d& ray_left, const Eigen::Vector3d& ray_right,
-                                    const Transform& T_right_left);
-
 // The result of resolving a detector quad (unknown starting vertex) against a
 // width × height rectangle with one camera: the corners in canonical order, the
 // chapter's pose, and how sure the side assignment is.
