@@ -59,7 +59,8 @@ TEST_F(MeasureCli, StereoPairJson) {
   const CliResult r = RunCli("measure rectangle --left " + Q("L.png") + " --right " + Q("R.png") + " --size 100x100 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Value v = ParseJson(r.out);
-  EXPECT_EQ(v.At("estimator").AsString(), "shape_constraint_stereo");
+  EXPECT_EQ(v.At("estimator").AsString(), "shape_ml_stereo");
+  EXPECT_TRUE(v.Has("edge_offset_px"));  // the detector gave edge samples
   EXPECT_EQ(v.At("T_left_rect").size(), 4u);
   const PoseDifference d = CompareRectanglePoses(truth_, ParsePose(r.out), 100, 100);
   // Stereo, detector corners ~0.1 px: the CRB at 0.1 px is ~0.1° / 0.4 mm here;
@@ -73,7 +74,7 @@ TEST_F(MeasureCli, StereoPairJson) {
 TEST_F(MeasureCli, MonocularTextAndCornersMode) {
   CliResult r = RunCli("measure rectangle --left " + Q("L.png") + " --size 100x100");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("T_left_rect (mm), estimator shape_constraint"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("T_left_rect (mm), estimator shape_ml:"), std::string::npos) << r.out;
   // Exact corners skip detection and give the exact pose.
   const auto c = TrueCorners(*left_, truth_, 140, 100);
   std::ostringstream cs;
@@ -180,6 +181,7 @@ TEST_F(MeasureCli, BatchPairsOneJsonLineEachPlusSummary) {
   EXPECT_TRUE(v[0].Has("T_left_rect"));
   EXPECT_TRUE(v[0].Has("detect_us"));
   EXPECT_TRUE(v[0].Has("estimate_us"));
+  EXPECT_DOUBLE_EQ(v[0].At("compute_us").AsDouble(), v[0].At("detect_us").AsDouble() + v[0].At("estimate_us").AsDouble());
   EXPECT_TRUE(v[1].Has("error"));
   EXPECT_EQ(v[1].At("exit_code").AsInt(), 5);
   EXPECT_TRUE(v[2].Has("T_left_rect"));
@@ -195,6 +197,28 @@ TEST_F(MeasureCli, BatchPairsOneJsonLineEachPlusSummary) {
   const CliResult b = RunCli("measure rectangle --pairs " + Q("bad.txt"));
   EXPECT_EQ(b.exit_code, 4);
   EXPECT_NE(b.err.find("bad.txt:1"), std::string::npos) << b.err;
+}
+
+TEST_F(MeasureCli, BenchTimesEveryPairAfterDecodingThem) {
+  std::ofstream(dir_ / "pairs.txt") << "L.png R.png\nL.png R.png\n";
+  CliResult r = RunCli("measure rectangle --pairs " + Q("pairs.txt") + " --bench --repeat 3 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Value b = ParseJson(r.out).At("bench");
+  EXPECT_EQ(b.At("pairs").AsInt(), 2);
+  EXPECT_EQ(b.At("failed").AsInt(), 0);
+  EXPECT_EQ(b.At("estimator").AsString(), "shape_ml_stereo");
+  const double detect = b.At("detect").At("mean_us").AsDouble(), estimate = b.At("estimate").At("mean_us").AsDouble();
+  EXPECT_GT(detect, 0);
+  EXPECT_GT(estimate, 0);
+  EXPECT_NEAR(b.At("compute").At("mean_us").AsDouble(), detect + estimate, 1e-6 * (detect + estimate));
+  EXPECT_NEAR(b.At("pairs_per_s").AsDouble(), 1e6 / (detect + estimate), 1e-6 * b.At("pairs_per_s").AsDouble());
+  r = RunCli("measure rectangle --pairs " + Q("pairs.txt") + " --bench");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| compute (detect + estimate) |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pairs/s"), std::string::npos) << r.out;
+  r = RunCli("measure rectangle --left " + Q("L.png") + " --bench");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--bench needs --pairs"), std::string::npos) << r.err;
 }
 
 TEST_F(MeasureCli, MarksPrintsBlobFeatures) {
