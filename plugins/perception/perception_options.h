@@ -160,7 +160,7 @@ struct ShapeMlOptions {
 
 struct ShapeMlStereoOptions {
   CommonEstimatorOptions common;
-  bool use_edges = true, estimate_edge_offset = true, monocular_fallback = true;
+  bool use_edges = true, estimate_edge_offset = false, monocular_fallback = true;
   int max_iterations = 20;
   template <class F>
   void Fields(F& f) {
@@ -169,7 +169,8 @@ struct ShapeMlStereoOptions {
            "fit the sides' sub-pixel edge samples when both quads carry them (else the corners)");
     f.Bool("estimate_edge_offset", estimate_edge_offset,
            "estimate, with the pose, a common offset (px) of the detected edges along their outward "
-           "normals (a detector bias; stereo makes it observable); false: assume none");
+           "normals (a detector's edge bias; stereo makes it observable, at the price of the size's "
+           "information on depth); false: the detector is unbiased (rect_vertices is, to 0.007 px)");
     f.Bool("monocular_fallback", monocular_fallback,
            "with no right quadrilateral, answer from the left camera (flagged)");
     f.Integer("max_iterations", max_iterations, "Levenberg-Marquardt iterations", Range::AtLeast(1));

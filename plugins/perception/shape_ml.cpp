@@ -3,8 +3,9 @@
 // corners' rigid fit) as the start, then the maximum-likelihood pose on the
 // measurements the detector made — the sides' sub-pixel edge samples — with the
 // rectangle's size fixed (rectangle_fit.h). In stereo, a common offset of the
-// detected edges along their normals is estimated with the pose: a detector's
-// edge bias would otherwise be read as a change of size, i.e. of depth.
+// detected edges along their normals can be estimated with the pose
+// (estimate_edge_offset): a detector's edge bias would otherwise be read as a
+// change of size, i.e. of depth — off by default, rect_vertices being unbiased.
 // docs/algorithms.md, "shape_ml_stereo" and "shape_ml".
 #include <cmath>
 #include <limits>

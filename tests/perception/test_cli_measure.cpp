@@ -60,7 +60,6 @@ TEST_F(MeasureCli, StereoPairJson) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Value v = ParseJson(r.out);
   EXPECT_EQ(v.At("estimator").AsString(), "shape_ml_stereo");
-  EXPECT_TRUE(v.Has("edge_offset_px"));  // the detector gave edge samples
   EXPECT_EQ(v.At("T_left_rect").size(), 4u);
   const PoseDifference d = CompareRectanglePoses(truth_, ParsePose(r.out), 100, 100);
   // Stereo, detector corners ~0.1 px: the CRB at 0.1 px is ~0.1° / 0.4 mm here;

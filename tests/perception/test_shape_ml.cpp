@@ -138,9 +138,15 @@ Matrix6d EdgeCrb(const Rig& rig, const Transform& T, double w, double h, double 
 double RmsRotationBound(const Matrix6d& C) { return std::sqrt(C.block<3, 3>(3, 3).trace()); }
 double RmsTranslationBound(const Matrix6d& C) { return std::sqrt(C.block<3, 3>(0, 0).trace()); }
 
+Value WithOffset() {
+  Value p = Value::Map();
+  p.Set("estimate_edge_offset", true);
+  return p;
+}
+
 TEST(ShapeMlStereo, ExactFromExactEdgesOrCornersAnyStartingVertex) {
   Rig rig;
-  auto est = Estimator("shape_ml_stereo");
+  auto est = Estimator("shape_ml_stereo", WithOffset());
   for (const Transform& T : {MarkPose(900, RadFromDeg(30), RadFromDeg(40), RadFromDeg(5), {20, 10}),
                              MarkPose(1800, RadFromDeg(55), RadFromDeg(100), RadFromDeg(-15), {-60, 40}),
                              MarkPose(600, 0, 0, 0)}) {
@@ -169,7 +175,7 @@ TEST(ShapeMlStereo, EstimatesAnEdgeOffsetThatAFixedSizeFitReadsAsDepth) {
   Rig rig;
   const Transform T = MarkPose(1500, RadFromDeg(35), RadFromDeg(60), RadFromDeg(5), {30, -20});
   const RectangleObservation obs = Observe(rig, T, 100, 100, 0.05, 0, nullptr);
-  const PoseEstimate e = Estimator("shape_ml_stereo")->Estimate(obs);
+  const PoseEstimate e = Estimator("shape_ml_stereo", WithOffset())->Estimate(obs);
   ASSERT_TRUE(e.ok) << e.message;
   ASSERT_TRUE(e.edge_offset_px.has_value());
   EXPECT_NEAR(*e.edge_offset_px, 0.05, 1e-6);
@@ -178,10 +184,8 @@ TEST(ShapeMlStereo, EstimatesAnEdgeOffsetThatAFixedSizeFitReadsAsDepth) {
   const PoseEstimate b = Estimator("shape_constraint_stereo")->Estimate(obs);
   ASSERT_TRUE(b.ok);
   EXPECT_GT(CompareRectanglePoses(T, b.T_cam_rect, 100, 100).translation_mm, 0.5);
-  // Told there is no offset, shape_ml_stereo is biased the same way.
-  Value p = Value::Map();
-  p.Set("estimate_edge_offset", false);
-  const PoseEstimate c = Estimator("shape_ml_stereo", p)->Estimate(obs);
+  // Told there is no offset (the default), shape_ml_stereo is biased the same way.
+  const PoseEstimate c = Estimator("shape_ml_stereo")->Estimate(obs);
   ASSERT_TRUE(c.ok);
   EXPECT_GT(CompareRectanglePoses(T, c.T_cam_rect, 100, 100).translation_mm, 0.5);
 }
@@ -195,7 +199,7 @@ TEST(ShapeMlStereo, NoisyEdgesReachTheCramerRaoBoundOfTheEdgeModel) {
   const Transform T = MarkPose(1200, RadFromDeg(30), RadFromDeg(70), RadFromDeg(5), {30, -20});
   const double sigma = 0.1;
   const Matrix6d crb = EdgeCrb(rig, T, 100, 100, sigma, true, true);
-  auto est = Estimator("shape_ml_stereo");
+  auto est = Estimator("shape_ml_stereo", WithOffset());
   std::mt19937 rng(7);
   double ss_r = 0, ss_p = 0;
   const int trials = 300;
@@ -213,6 +217,24 @@ TEST(ShapeMlStereo, NoisyEdgesReachTheCramerRaoBoundOfTheEdgeModel) {
             << "x CRB\n";
   EXPECT_LT(rr, 1.15 * RmsRotationBound(crb));
   EXPECT_LT(rp, 1.15 * RmsTranslationBound(crb));
+  // The default (no offset: the size informs the depth) against its own bound,
+  // which is lower: estimating δ costs precision when there is no bias.
+  const Matrix6d crb0 = EdgeCrb(rig, T, 100, 100, sigma, true, false);
+  EXPECT_LT(RmsTranslationBound(crb0), RmsTranslationBound(crb));
+  auto fixed = Estimator("shape_ml_stereo");
+  std::mt19937 rng0(7);
+  ss_p = ss_r = 0;
+  for (int k = 0; k < trials; ++k) {
+    RectangleObservation obs = Observe(rig, T, 100, 100, 0, sigma, &rng0);
+    obs.prior_T_cam_rect = T;
+    const PoseEstimate e = fixed->Estimate(obs);
+    ASSERT_TRUE(e.ok) << e.message;
+    const PoseDifference d = ComparePoses(T, e.T_cam_rect);
+    ss_r += d.rotation_rad * d.rotation_rad;
+    ss_p += d.translation_mm * d.translation_mm;
+  }
+  EXPECT_LT(std::sqrt(ss_r / trials), 1.15 * RmsRotationBound(crb0));
+  EXPECT_LT(std::sqrt(ss_p / trials), 1.15 * RmsTranslationBound(crb0));
 }
 
 TEST(ShapeMl, ExactFromExactDataWithBothPlanarSolutions) {
