@@ -15,6 +15,7 @@
 #include "subcommand.h"
 #include "teach_features.h"
 #include "vgrasp/control/task_target.h"
+#include "vgrasp/control/valve_frame.h"
 #include "vgrasp/engine/frame_tree.h"
 #include "vgrasp/engine/safety_layer.h"
 #include "vgrasp/io/yaml.h"
@@ -35,19 +36,6 @@ const StageSpec* FindStage(const std::vector<StageSpec>& stages, const std::stri
   for (const auto& s : stages)
     if (s.controller == controller) return &s;
   return nullptr;
-}
-
-// Same construction as the stages' valve frame (z = mark normal away from the
-// robot, y = down in the plane), from the TRUE red-mark pose.
-Transform ValveFrame(const Transform& T_base_rect) {
-  const Eigen::Vector3d z = T_base_rect.linear().col(2).normalized();
-  Eigen::Vector3d y = Eigen::Vector3d(0, 0, -1) - Eigen::Vector3d(0, 0, -1).dot(z) * z;
-  y.normalize();
-  Eigen::Matrix3d R;
-  R.col(0) = y.cross(z).normalized();
-  R.col(1) = y;
-  R.col(2) = z;
-  return MakeTransform(R, T_base_rect.translation());
 }
 
 int RunTeach(const TeachOptions& opts, const Context& ctx) {
@@ -104,7 +92,7 @@ int RunTeach(const TeachOptions& opts, const Context& ctx) {
       throw Error(ExitCode::kTaskFailed, "teach: could not reach the taught pose within " +
                                              std::to_string(opts.max_time_s) + " s (unreachable pre-grasp pose?)");
     const Transform T_world_base = truth_T("base");
-    const Transform T_base_valve = ValveFrame(T_world_base.inverse() * T_world_rect);
+    const Transform T_base_valve = ValveFrameFromRect(T_world_base.inverse() * T_world_rect);
     Command cmd = Command::Zero(model.arms[0].dof());
     // Base: stand `standoff` in front of the mark, facing it (as coarse_align would).
     Eigen::Vector3d n = T_base_valve.linear().col(2);
@@ -155,7 +143,7 @@ int RunTeach(const TeachOptions& opts, const Context& ctx) {
     f_star.Set(kArmNames[arm], RecordWristFeatures(backend, safety, model, perception, cam, opts.frames, dt, &obs));
     t = obs.time_s;
     const Transform T_world_base = truth_T("base");
-    const Transform T_base_valve = ValveFrame(T_world_base.inverse() * T_world_rect);
+    const Transform T_base_valve = ValveFrameFromRect(T_world_base.inverse() * T_world_rect);
     taught.Set(kArmNames[arm], TransformToValue(T_base_valve.inverse() * T_world_base.inverse() *
                                                 truth_T(std::string("hand_") + kArmNames[arm])));
   }

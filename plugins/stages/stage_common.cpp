@@ -176,20 +176,6 @@ Eigen::Vector2d NeckTrack(const RobotModel& model, const Eigen::Vector2d& neck_q
   return SaturateNorm(q_dot, max_rate);
 }
 
-Transform ValveFrameFromRect(const Transform& T_base_rect) {
-  Eigen::Vector3d z = T_base_rect.linear().col(2).normalized();
-  Eigen::Vector3d down(0, 0, -1);
-  Eigen::Vector3d y = down - down.dot(z) * z;
-  if (y.norm() < 1e-6) y = T_base_rect.linear().col(1);  // mark facing up/down: keep its own y
-  y.normalize();
-  const Eigen::Vector3d x = y.cross(z).normalized();
-  Eigen::Matrix3d R;
-  R.col(0) = x;
-  R.col(1) = y;
-  R.col(2) = z;
-  return MakeTransform(R, T_base_rect.translation());
-}
-
 Transform MeanTransform(const std::vector<Transform>& Ts) {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   Eigen::Vector4d q = Eigen::Vector4d::Zero();

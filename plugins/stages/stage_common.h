@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vgrasp/control/stage_controller.h"
+#include "vgrasp/control/valve_frame.h"
 #include "vgrasp/engine/stage_context.h"
 #include "vgrasp/math/rigid_transform.h"
 #include "vgrasp/perception/features.h"
@@ -89,10 +90,6 @@ std::optional<StereoMark> MatchStereoBlobs(const StageContext& ctx, const Sighti
 Eigen::Vector2d NeckTrack(const RobotModel& model, const Eigen::Vector2d& neck_q, const Eigen::Vector3d& p_base,
                           double gain, double max_rate);
 
-// The valve frame from the rectangle pose: origin at the mark centre, z = the
-// mark normal (away from the robot), y = "down" (−z_base projected on the mark
-// plane), x = y × z. Removes the in-plane ambiguity of a square mark.
-Transform ValveFrameFromRect(const Transform& T_base_rect);
 
 // Mean of nearby rigid transforms: translations averaged, rotations by the
 // normalised quaternion mean (fine for samples a few degrees apart). Not empty.

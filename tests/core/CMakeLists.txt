@@ -18,7 +18,7 @@ set_target_properties(fixture_missing_symbol PROPERTIES PREFIX ""
   LIBRARY_OUTPUT_DIRECTORY "${VGRASP_FIXTURE_DIR}/missing_symbol")
 target_link_options(fixture_missing_symbol PRIVATE "LINKER:--unresolved-symbols=ignore-all")
 
-vgrasp_add_test(core_math_tests SOURCES test_rotation.cpp test_rigid_transform.cpp test_statistics.cpp)
+vgrasp_add_test(core_math_tests SOURCES test_rotation.cpp test_rigid_transform.cpp test_statistics.cpp test_valve_frame.cpp)
 vgrasp_add_test(core_io_tests SOURCES test_value_yaml.cpp test_param_schema.cpp test_options.cpp test_input_limits.cpp test_resources.cpp test_clock.cpp)
 vgrasp_add_test(core_registry_tests SOURCES test_registry.cpp test_cli_plugins.cpp)
 target_compile_definitions(core_registry_tests PRIVATE VGRASP_FIXTURE_DIR="${VGRASP_FIXTURE_DIR}")
