@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <cmath>
 #include <sstream>
 
 #include "image_mat.h"
@@ -43,13 +44,14 @@ std::vector<Eigen::VectorXd> ParseTuples(const std::string& text, int dim, const
         size_t used = 0;
         values.push_back(std::stod(field, &used));
         if (field.find_first_not_of(" \t", used) != std::string::npos) ok = false;
+        if (!std::isfinite(values.back())) ok = false;  // "nan" and "inf" parse, but are no point
       } catch (const std::exception&) {
         ok = false;
       }
     }
     if (!ok || static_cast<int>(values.size()) != dim)
       throw Error(ExitCode::kUsage, option + ": item " + std::to_string(index) + " '" + item +
-                                        "' is not " + std::to_string(dim) + " comma-separated numbers");
+                                        "' is not " + std::to_string(dim) + " comma-separated finite numbers");
     out.push_back(Eigen::Map<Eigen::VectorXd>(values.data(), dim));
     ++index;
   }

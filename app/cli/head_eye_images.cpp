@@ -1,6 +1,8 @@
 // See head_eye_images.h.
 #include "head_eye_images.h"
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -21,15 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::map<int, std::string> FindImages(const std::string& dir) {
-  std::map<int, std::string> out;
-  const std::regex re(R"((.*)image-(\d+)\.(png|jpg|pgm))");
-  if (!fs::is_directory(dir)) return out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    std::smatch m;
-    const std::string name = e.path().filename().string();
-    if (std::regex_match(name, m, re)) out[std::stoi(m[2])] = e.path().string();
-  }
-  return out;
+  return FindIndexedFiles(dir, R"((.*)image-(\d+)\.(png|jpg|pgm))");
 }
 
 std::string FindFile(const std::string& dir, const std::regex& re) {
@@ -74,10 +68,21 @@ HeadEyeDataset LoadVispImageFolder(const std::string& dir) {
   std::smatch m;
   if (!std::regex_search(board_text, m, std::regex(R"((\d+)\s*x\s*(\d+))")))
     throw Error(ExitCode::kBadInput, "expected \"W x H\" inner corners", {board});
-  const int width = std::stoi(m[1]), height = std::stoi(m[2]);
+  // A board has 2..1000 inner corners a side; anything else (0 x 0, digits past an
+  // int) is a bad file, not a crash.
+  auto corners = [&](const std::string& digits) {
+    const int n = digits.size() <= 4 ? std::stoi(digits) : -1;
+    if (n < 2 || n > 1000)
+      throw Error(ExitCode::kBadInput, "board inner corners must be 2..1000 a side, found \"" + digits + "\"", {board});
+    return n;
+  };
+  const int width = corners(m[1]), height = corners(m[2]);
   if (!std::regex_search(board_text, m, std::regex(R"(square size:\s*([0-9.eE+-]+)\s*(mm|m))")))
     throw Error(ExitCode::kBadInput, "expected \"square size: S m\"", {board});
-  const double square_mm = std::stod(m[1]) * (m[2] == "m" ? 1000.0 : 1.0);
+  const double square = std::strtod(m[1].str().c_str(), nullptr);
+  if (!std::isfinite(square) || square <= 0)
+    throw Error(ExitCode::kBadInput, "square size must be a positive number, found \"" + m[1].str() + "\"", {board});
+  const double square_mm = square * (m[2] == "m" ? 1000.0 : 1.0);
 
   std::vector<cv::Point3d> object;
   for (int r = 0; r < height; ++r)

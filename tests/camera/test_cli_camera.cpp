@@ -105,13 +105,19 @@ TEST(CameraCli, TextOutputAndBehindCamera) {
 TEST(CameraCli, BadPointsAreAUsageError) {
   const auto r = RunCli("camera project --points '1,2,3;4,5'");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--points: item 1 '4,5' is not 3 comma-separated numbers"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--points: item 1 '4,5' is not 3 comma-separated finite numbers"), std::string::npos) << r.err;
   const auto q = RunCli("camera unproject --pixels 'a,b'");
   EXPECT_EQ(q.exit_code, 2);
   EXPECT_NE(q.err.find("--pixels: item 0 'a,b' is not 2"), std::string::npos) << q.err;
   const auto e = RunCli("camera project --points ' ; '");
   EXPECT_EQ(e.exit_code, 2);
   EXPECT_NE(e.err.find("--points: no values given"), std::string::npos) << e.err;
+  // NaN and Inf parse as numbers but name no point (issue 14: exited 0 before).
+  for (const char* bad : {"nan,0,1000", "0,inf,1000"}) {
+    const auto n = RunCli(std::string("camera project --points '") + bad + "'");
+    EXPECT_EQ(n.exit_code, 2) << bad;
+    EXPECT_NE(n.err.find("finite numbers"), std::string::npos) << n.err;
+  }
 }
 
 TEST(CameraCli, MalformedRigNamesKeyAndLine) {

@@ -22,6 +22,10 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kOrthonormalTol = 1e-3;
+// A robot or camera pose further than this from its frame's origin is a unit or
+// data error, checked AFTER the conversion to mm (1e306 m is finite in metres
+// but infinite in mm).
+constexpr double kMaxPlausibleTranslationMm = 1e7;  // 10 km
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -205,16 +209,26 @@ HeadEyeFormat DetectFormat(const std::string& path) {
 
 }  // namespace
 
-std::map<int, std::string> FindVispPoseFiles(const std::string& dir, bool robot) {
-  const std::regex re(robot ? R"((.*)[fr]Pe_(\d+)\.yaml)" : R"((.*)cPo_(\d+)\.yaml)");
+std::map<int, std::string> FindIndexedFiles(const std::string& dir, const std::string& pattern) {
+  const std::regex re(pattern);
   std::map<int, std::string> out;
   if (!fs::is_directory(dir)) return out;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     std::smatch m;
-    if (std::regex_match(name, m, re)) out[std::stoi(m[2])] = e.path().string();
+    if (!std::regex_match(name, m, re)) continue;
+    const std::string digits = m[2];
+    // Nine digits always fit an int; more is not a sample index anybody meant.
+    if (digits.size() > 9)
+      throw Error(ExitCode::kBadInput, "file index " + digits + " out of range (at most 9 digits)",
+                  {e.path().string()});
+    out[std::stoi(digits)] = e.path().string();
   }
   return out;
+}
+
+std::map<int, std::string> FindVispPoseFiles(const std::string& dir, bool robot) {
+  return FindIndexedFiles(dir, robot ? R"((.*)[fr]Pe_(\d+)\.yaml)" : R"((.*)cPo_(\d+)\.yaml)");
 }
 
 Transform ReadVispPoseVector(const std::string& file) {
@@ -279,7 +293,15 @@ Transform CheckedTransform(const Eigen::MatrixXd& M, const std::string& what, in
     problems->Add(buf, ctx);
     return Transform::Identity();
   }
-  return MakeTransform(Orthonormalize(R), M.block<3, 1>(0, 3) * scale_to_mm);
+  const Eigen::Vector3d t_mm = M.block<3, 1>(0, 3) * scale_to_mm;
+  if (!t_mm.allFinite() || t_mm.cwiseAbs().maxCoeff() > kMaxPlausibleTranslationMm) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s: translation of %.3g mm (after conversion to mm) is not plausible (limit %.0e mm)",
+                  what.c_str(), t_mm.cwiseAbs().maxCoeff(), kMaxPlausibleTranslationMm);
+    problems->Add(buf, ctx);
+    return Transform::Identity();
+  }
+  return MakeTransform(Orthonormalize(R), t_mm);
 }
 
 // samples[i].<key> (cov_cam_pattern, cov_base_head): 6 rows of 6 numbers,

@@ -59,6 +59,9 @@ HeadEyeDataset HeadEyeDatasetFromValue(const Value& doc, const std::string& sour
 // ViSP pose-vector files in a folder, index N → path: the robot's
 // (`*fPe_N.yaml` / `*rPe_N.yaml`) or the camera's (`*cPo_N.yaml`).
 std::map<int, std::string> FindVispPoseFiles(const std::string& dir, bool robot);
+// Files of `dir` whose name matches `pattern` (ECMAScript regex; group 2 = the
+// decimal index), by index. An index of more than 9 digits: Error(kBadInput).
+std::map<int, std::string> FindIndexedFiles(const std::string& dir, const std::string& pattern);
 // One vpPoseVector file ([tx ty tz θux θuy θuz], m and rad) as a transform in mm.
 // Errors name the file (kConfig for shape, kBadInput for NaN/Inf).
 Transform ReadVispPoseVector(const std::string& file);
