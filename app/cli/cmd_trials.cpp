@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <iostream>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 #include "run_task.h"
@@ -74,8 +75,19 @@ int RunTrials(const TrialsOptions& opts, const Context& ctx) {
       progress.Step(std::string(r.At("success").AsBool() ? "ok" : "FAILED") + " trial " + std::to_string(i));
     }
   };
+  // No more threads than trials; a thread the system refuses (memory limit) only
+  // means fewer workers, never std::terminate with joinable threads.
   std::vector<std::thread> threads;
-  for (int j = 0; j < std::max(1, opts.jobs); ++j) threads.emplace_back(worker);
+  const int jobs = std::min(std::max(1, opts.jobs), std::max(1, opts.n));
+  for (int j = 0; j < jobs; ++j) {
+    try {
+      threads.emplace_back(worker);
+    } catch (const std::system_error& e) {
+      std::cerr << "warning: could start only " << threads.size() << " of " << jobs << " workers (" << e.what() << ")\n";
+      break;
+    }
+  }
+  if (threads.empty()) worker();
   for (auto& t : threads) t.join();
   progress.Done();
 
@@ -152,7 +164,7 @@ Action SetupTrials(CLI::App& app, Context& ctx) {
   app.add_option("--scenario", o->scenario, "Scenario file or embedded name (default: valve)");
   app.add_option("--n", o->n, "Number of trials")->check(CLI::PositiveNumber);
   app.add_option("--seed", o->seed, "First seed (trial i uses seed + i)");
-  app.add_option("--jobs", o->jobs, "Trials run in parallel")->check(CLI::PositiveNumber);
+  app.add_option("--jobs", o->jobs, "Trials run in parallel (1..256; at most --n)")->check(CLI::Range(1, 256));
   app.add_option("--valve-xy-mm", o->perturbation.valve_xy_mm, "Valve position randomisation, ± mm in x and y");
   app.add_option("--valve-yaw-deg", o->perturbation.valve_yaw_deg, "Valve heading randomisation, ± deg");
   app.add_option("--start-xy-mm", o->perturbation.start_xy_mm, "Robot start position randomisation, ± mm");

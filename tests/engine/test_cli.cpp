@@ -122,6 +122,13 @@ TEST(CliTrials, SummaryCountsFailuresByStage) {
   EXPECT_EQ(j.At("failures_by_stage").At("search").AsInt(), 2);
 }
 
+TEST(CliTrials, AbsurdJobCountIsAUsageError) {
+  // issue 14: --jobs 2000 under a memory limit ended in std::terminate.
+  const auto r = RunCli("trials --n 2 --jobs 2000");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--jobs"), std::string::npos) << r.err;
+}
+
 TEST(CliTeach, RefusesToOverwrite) {
   TempDir dir;
   std::ofstream(dir / "f.yaml") << "x: 1\n";
