@@ -127,18 +127,15 @@ class SchemaFields {
 
 class ReadFields {
  public:
-  ReadFields(const Value& params, OptionProblems* problems) : p_(params), problems_(problems) {}
+  // `params` has passed the schema (types, ranges, keys): this only reads.
+  explicit ReadFields(const Value& params) : p_(params) {}
   void Number(const std::string& k, double& v, const std::string& doc, Range r = Range::Any());
   void Number(const std::string& k, std::optional<double>& v, const std::string& doc,
               Range r = Range::Any());
   template <class Int, class = std::enable_if_t<std::is_integral_v<Int>>>
-  void Integer(const std::string& k, Int& v, const std::string& doc, Range r = Range::Any()) {
-    int64_t i = 0;
-    if (ReadInteger(k, r.Within(static_cast<double>(std::numeric_limits<Int>::lowest()),
-                                static_cast<double>(std::numeric_limits<Int>::max())),
-                    &i))
-      v = static_cast<Int>(i);
-    (void)doc;
+  void Integer(const std::string& k, Int& v, const std::string&, Range = Range::Any()) {
+    // The schema has checked the value against the type's range already.
+    if (const Value* x = Find(k)) v = static_cast<Int>(x->AsInt());
   }
   void Bool(const std::string& k, bool& v, const std::string& doc);
   void String(const std::string& k, std::string& v, const std::string& doc,
@@ -158,10 +155,8 @@ class ReadFields {
   void Component(const std::string& k, ComponentChoice& c, const std::string& doc);
 
  private:
-  bool ReadInteger(const std::string& k, Range r, int64_t* out);
-  const Value* Find(const std::string& k, bool (Value::*is)() const, const char* type_name);
+  const Value* Find(const std::string& k) const;  // nullptr: absent, keep the default
   const Value& p_;
-  OptionProblems* problems_;
 };
 
 template <class O, class = void>
@@ -192,7 +187,7 @@ Options OptionsFromValue(const Value& params, const std::string& context) {
   const Value checked = SchemaFor<Options>().Validate(params, context);
   Options options;
   OptionProblems problems(&params, context);
-  internal::ReadFields f(checked, &problems);
+  internal::ReadFields f(checked);
   options.Fields(f);
   if constexpr (internal::HasCheck<Options>::value) {
     if (problems.empty()) options.Check(problems);
