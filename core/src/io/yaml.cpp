@@ -330,15 +330,20 @@ void SaveTextFile(const std::string& path, const std::string& text, bool overwri
 Value ParseJson(const std::string& text, const std::string& source_name) {
   // The callback sees every value as it is parsed: the depth and size budgets
   // stop a hostile file before the tree (or our recursive conversion) is built.
+  // An Error thrown here passes through the parser unchanged.
   int64_t nodes = 0;
-  bool too_deep = false, too_large = false;
   const nlohmann::json::parser_callback_t budget = [&](int depth, nlohmann::json::parse_event_t event,
                                                        nlohmann::json&) {
     if (event == nlohmann::json::parse_event_t::value || event == nlohmann::json::parse_event_t::object_start ||
         event == nlohmann::json::parse_event_t::array_start) {
-      if (depth > kMaxDocumentDepth) too_deep = true;
-      if (++nodes > kMaxDocumentNodes) too_large = true;
-      if (too_deep || too_large) throw std::length_error("budget");
+      if (depth > kMaxDocumentDepth)
+        throw Error(ExitCode::kBadInput,
+                    "document nested too deeply: more than " + std::to_string(kMaxDocumentDepth) + " levels",
+                    {source_name});
+      if (++nodes > kMaxDocumentNodes)
+        throw Error(ExitCode::kBadInput,
+                    "document too large: more than " + std::to_string(kMaxDocumentNodes) + " values",
+                    {source_name});
     }
     return true;
   };
@@ -350,16 +355,6 @@ Value ParseJson(const std::string& text, const std::string& source_name) {
     throw Error(ExitCode::kBadInput, std::string("JSON syntax error: ") + e.what(), {source_name});
   } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range: number overflow
     throw Error(ExitCode::kBadInput, std::string("JSON value error: ") + e.what(), {source_name});
-  } catch (const std::length_error&) {
-    if (too_deep)
-      throw Error(ExitCode::kBadInput,
-                  "document nested too deeply: more than " + std::to_string(kMaxDocumentDepth) + " levels",
-                  {source_name});
-    if (too_large)
-      throw Error(ExitCode::kBadInput,
-                  "document too large: more than " + std::to_string(kMaxDocumentNodes) + " values",
-                  {source_name});
-    throw;
   }
 }
 
