@@ -3,7 +3,6 @@
 // scenario names another, with its backend.params) at the scenario's initial
 // state and writes it as a PNG.
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -45,15 +44,8 @@ int RunSimulateRender(const SimulateRenderOptions& opts, const Context& ctx) {
   cv::Mat m(img.height, img.width, img.channels == 3 ? CV_8UC3 : CV_8UC1, const_cast<uint8_t*>(img.data()));
   std::vector<uchar> png;
   if (!cv::imencode(".png", m, png)) throw Error(ExitCode::kInternal, "PNG encoding failed");
-  // Atomic write: temp file, then rename.
-  const std::string tmp = opts.out + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw Error(ExitCode::kBadInput, "cannot write '" + opts.out + "'", {.file = opts.out});
-    f.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-    if (!f) throw Error(ExitCode::kBadInput, "cannot write '" + opts.out + "'", {.file = opts.out});
-  }
-  fs::rename(tmp, opts.out);
+  // The one atomic writer (unique temporary, fsync, rename; no fixed `.tmp`).
+  SaveTextFile(opts.out, std::string(png.begin(), png.end()), ctx.force);
   if (ctx.json) {
     Value v = Value::Map();
     v.Set("camera", opts.camera);

@@ -27,8 +27,10 @@ inline constexpr int64_t kMaxDocumentNodes = 4'000'000;
 Value LoadYamlFile(const std::string& path);
 Value ParseYaml(const std::string& text, const std::string& source_name = "<string>");
 std::string ToYaml(const Value& v);
-// Writes atomically (temp file + rename). Refuses to replace an existing file
-// unless overwrite is true: Error(kOutputExists) naming it.
+// Writes `text` (any bytes: YAML, PNG, ...) atomically: a unique temporary in the
+// target folder (mkstemp, never following a planted link), fsync, rename; nothing
+// is left behind on failure. Refuses to replace an existing file unless overwrite
+// is true: Error(kOutputExists) naming it; a folder as target is Error(kBadInput).
 void SaveTextFile(const std::string& path, const std::string& text, bool overwrite);
 
 // JSON (for --json output and recordings).
