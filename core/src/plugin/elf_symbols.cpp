@@ -9,37 +9,44 @@
 namespace vgrasp::internal {
 namespace {
 
-// Files are read with bounds checked against the file size: a truncated or
-// hostile header gives kNotElf, never a read outside the buffer.
-constexpr size_t kMaxPluginFileBytes = size_t{1} << 30;
+// Reads only what the check needs (the header, the section headers, .dynsym and
+// its string table), each range checked against the file's size: a truncated or
+// hostile header gives kNotElf/kMissing, never a read outside the file. Plugins
+// are megabytes; this runs for each of them at every start.
+class ElfFile {
+ public:
+  explicit ElfFile(const std::string& path) : in_(path, std::ios::binary | std::ios::ate) {
+    if (in_) size_ = static_cast<uint64_t>(in_.tellg());
+  }
+  bool ok() const { return static_cast<bool>(in_); }
+  template <class T>
+  bool Read(uint64_t offset, T* out) {
+    return ReadBytes(offset, sizeof(T), reinterpret_cast<char*>(out));
+  }
+  bool Fits(uint64_t offset, uint64_t n) const { return offset <= size_ && size_ - offset >= n; }
+  bool ReadBytes(uint64_t offset, uint64_t n, char* out) {
+    if (!Fits(offset, n)) return false;
+    in_.seekg(static_cast<std::streamoff>(offset));
+    return static_cast<bool>(in_.read(out, static_cast<std::streamsize>(n)));
+  }
 
-bool ReadAll(const std::string& path, std::vector<char>* bytes, std::string* why) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return *why = "cannot read the file", false;
-  const std::streamoff size = in.tellg();
-  if (size < 0 || static_cast<size_t>(size) > kMaxPluginFileBytes) return *why = "file too large", false;
-  bytes->resize(static_cast<size_t>(size));
-  in.seekg(0);
-  if (!in.read(bytes->data(), size)) return *why = "cannot read the file", false;
-  return true;
-}
-
-template <class T>
-bool At(const std::vector<char>& b, uint64_t offset, T* out) {
-  if (offset > b.size() || b.size() - offset < sizeof(T)) return false;
-  std::memcpy(out, b.data() + offset, sizeof(T));
-  return true;
-}
+ private:
+  std::ifstream in_;
+  uint64_t size_ = 0;
+};
 
 }  // namespace
 
 ElfSymbolCheck ElfExportsSymbol(const std::string& path, const std::string& symbol, std::string* why) {
   std::string dummy;
   if (!why) why = &dummy;
-  std::vector<char> b;
-  if (!ReadAll(path, &b, why)) return ElfSymbolCheck::kNotElf;
+  ElfFile f(path);
+  if (!f.ok()) {
+    *why = "cannot read the file";
+    return ElfSymbolCheck::kNotElf;
+  }
   Elf64_Ehdr eh;
-  if (!At(b, 0, &eh) || std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0) {
+  if (!f.Read(0, &eh) || std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0) {
     *why = "not an ELF file";
     return ElfSymbolCheck::kNotElf;
   }
@@ -57,19 +64,22 @@ ElfSymbolCheck ElfExportsSymbol(const std::string& path, const std::string& symb
   }
   for (uint16_t i = 0; i < eh.e_shnum; ++i) {
     Elf64_Shdr sh;
-    if (!At(b, eh.e_shoff + uint64_t{i} * sizeof(Elf64_Shdr), &sh)) break;
+    if (!f.Read(eh.e_shoff + uint64_t{i} * sizeof(Elf64_Shdr), &sh)) break;
     if (sh.sh_type != SHT_DYNSYM || sh.sh_entsize != sizeof(Elf64_Sym)) continue;
     Elf64_Shdr strtab;
-    if (sh.sh_link >= eh.e_shnum || !At(b, eh.e_shoff + uint64_t{sh.sh_link} * sizeof(Elf64_Shdr), &strtab))
+    if (sh.sh_link >= eh.e_shnum || !f.Read(eh.e_shoff + uint64_t{sh.sh_link} * sizeof(Elf64_Shdr), &strtab))
       break;
-    if (strtab.sh_offset > b.size() || b.size() - strtab.sh_offset < strtab.sh_size) break;
-    const uint64_t count = sh.sh_size / sizeof(Elf64_Sym);
-    for (uint64_t k = 0; k < count; ++k) {
-      Elf64_Sym sym;
-      if (!At(b, sh.sh_offset + k * sizeof(Elf64_Sym), &sym)) break;
-      if (sym.st_shndx == SHN_UNDEF || sym.st_name >= strtab.sh_size) continue;
-      const char* name = b.data() + strtab.sh_offset + sym.st_name;
-      const size_t room = strtab.sh_size - sym.st_name;
+    // Sizes come from the file: check them before allocating anything.
+    if (!f.Fits(strtab.sh_offset, strtab.sh_size) || !f.Fits(sh.sh_offset, sh.sh_size)) break;
+    std::vector<char> names(strtab.sh_size);
+    std::vector<Elf64_Sym> syms(sh.sh_size / sizeof(Elf64_Sym));
+    if (!f.ReadBytes(strtab.sh_offset, strtab.sh_size, names.data()) ||
+        !f.ReadBytes(sh.sh_offset, syms.size() * sizeof(Elf64_Sym), reinterpret_cast<char*>(syms.data())))
+      break;
+    for (const Elf64_Sym& sym : syms) {
+      if (sym.st_shndx == SHN_UNDEF || sym.st_name >= names.size()) continue;
+      const char* name = names.data() + sym.st_name;
+      const size_t room = names.size() - sym.st_name;
       if (strnlen(name, room) == symbol.size() && std::memcmp(name, symbol.data(), symbol.size()) == 0)
         return ElfSymbolCheck::kExported;
     }
